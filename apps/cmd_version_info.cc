@@ -1,0 +1,24 @@
+// `beamguide info`: what this build is and links.
+#include <CLI/CLI.hpp>
+#include <opencv2/core/version.hpp>
+#include <visp3/core/vpConfig.h>
+
+#include <iostream>
+
+#include "apps/command.h"
+
+namespace beamguide::apps {
+namespace {
+
+const CommandRegistrar kInfo("info", "Print the build's version and library versions", [](CLI::App&) {
+  return []() {
+    std::cout << "beamguide " << BEAMGUIDE_VERSION << "\n"
+              << "OpenCV " << CV_VERSION << "\n"
+              << "ViSP " << VISP_VERSION_MAJOR << "." << VISP_VERSION_MINOR << "." << VISP_VERSION_PATCH << "\n"
+              << "source " << BEAMGUIDE_SOURCE_DIR << "\n";
+    return 0;
+  };
+});
+
+}  // namespace
+}  // namespace beamguide::apps

@@ -1,0 +1,13 @@
+// Atomic file writes (DESIGN.md section 7): write to a temporary file in the
+// same folder, flush, then rename over the target, so an interrupted run never
+// leaves a half file that looks whole.
+#pragma once
+
+#include <string>
+
+namespace beamguide {
+
+// Writes `content` to `path` atomically. Throws InputError naming the path on failure.
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+}  // namespace beamguide

@@ -1,0 +1,105 @@
+#include "common/config_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace beamguide {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot open " + path);
+  try {
+    return YAML::Load(in);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+}
+
+void ApplyOverride(YAML::Node& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set " + assignment + ": expected key.path=value");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  YAML::Node parsed;
+  try {
+    parsed = YAML::Load(value);
+  } catch (const YAML::Exception&) {
+    throw ConfigError("--set " + assignment + ": cannot parse value '" + value + "'");
+  }
+  // walk the dotted path, creating maps on the way (yaml-cpp nodes are handles)
+  std::vector<std::string> keys;
+  std::stringstream ss(path);
+  for (std::string k; std::getline(ss, k, '.');) {
+    if (k.empty()) throw ConfigError("--set " + assignment + ": empty key in path");
+    keys.push_back(k);
+  }
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  std::vector<YAML::Node> chain{root};
+  for (size_t i = 0; i + 1 < keys.size(); ++i) {
+    YAML::Node next = chain.back()[keys[i]];
+    if (!next || next.IsNull()) {
+      chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
+      next = chain.back()[keys[i]];
+    }
+    if (!next.IsMap()) throw ConfigError("--set " + assignment + ": " + keys[i] + " is not a map");
+    chain.push_back(next);
+  }
+  chain.back()[keys.back()] = parsed;
+}
+
+ParamsLoader::ParamsLoader(const YAML::Node& node, std::string where)
+    : node_(node), where_(std::move(where)) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    throw ConfigError(where_ + ": expected a map of keys");
+  }
+}
+
+YAML::Node ParamsLoader::Find(const char* key) {
+  known_.insert(key);
+  if (!node_ || node_.IsNull()) return YAML::Node();
+  // operator[] on a const node never inserts
+  const YAML::Node& const_node = node_;
+  YAML::Node child = const_node[key];
+  if (child && child.IsNull()) {
+    throw ConfigError(where_ + "." + key + ": value is empty");
+  }
+  return child;
+}
+
+void ParamsLoader::Angle(const char* key_deg, double& field_rad) {
+  double deg = field_rad * 180.0 / kPi;
+  (*this)(key_deg, deg);
+  field_rad = deg * kPi / 180.0;
+}
+
+void ParamsLoader::Finish() const {
+  if (!node_ || node_.IsNull()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (!known_.count(key)) {
+      std::string list;
+      for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;
+      throw ConfigError(where_ + ": unknown key '" + key + "' (known keys: " + list + ")");
+    }
+  }
+}
+
+std::string ParamsLoader::Describe(const YAML::Node& node) {
+  if (node.IsScalar()) return node.Scalar();
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+void ParamsSaver::Angle(const char* key_deg, double field_rad) {
+  node_[key_deg] = field_rad * 180.0 / kPi;
+}
+
+}  // namespace beamguide

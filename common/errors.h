@@ -1,0 +1,47 @@
+// Error types shared by every module (DESIGN.md section 3).
+//
+// Expected run-time outcomes (no spot, near singularity, ...) are statuses in
+// returned structs. Exceptions are only for bad configuration and bad input
+// files; `beamguide` maps them to exit codes 2 and 3.
+#pragma once
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace beamguide {
+
+// A parameter or configuration file is wrong. The message names the key.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// An input data file (image, dataset, CSV) is missing, unreadable or invalid.
+// The message names the file (and the line or frame where there is one).
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Validation helpers for Params::Validate(): each throws ConfigError naming `key`.
+inline void RequireFinite(double value, const std::string& key) {
+  if (!std::isfinite(value)) throw ConfigError(key + " must be finite (got " + std::to_string(value) + ")");
+}
+inline void RequirePositive(double value, const std::string& key) {
+  RequireFinite(value, key);
+  if (!(value > 0.0)) throw ConfigError(key + " must be > 0 (got " + std::to_string(value) + ")");
+}
+inline void RequireNonNegative(double value, const std::string& key) {
+  RequireFinite(value, key);
+  if (!(value >= 0.0)) throw ConfigError(key + " must be >= 0 (got " + std::to_string(value) + ")");
+}
+inline void RequireInRange(double value, double lo, double hi, const std::string& key) {
+  RequireFinite(value, key);
+  if (!(value >= lo && value <= hi)) {
+    throw ConfigError(key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                      "] (got " + std::to_string(value) + ")");
+  }
+}
+
+}  // namespace beamguide

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# beamguide_test(NAME SOURCES... LINK libs...): one gtest executable, each
+# TEST registered with ctest.
+function(beamguide_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main beamguide_warnings)
+  target_compile_definitions(${name} PRIVATE
+    BEAMGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BEAMGUIDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    BEAMGUIDE_CLI="$<TARGET_FILE:beamguide>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# tests/<module>/ mirrors the sources (DESIGN.md section 8).
+foreach(m ${BEAMGUIDE_MODULES} apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${m}/CMakeLists.txt)
+    add_subdirectory(${m})
+  endif()
+endforeach()
