@@ -69,7 +69,10 @@ function(beamguide_module name)
 endfunction()
 
 # Modules: each folder owns its CMakeLists.txt (DESIGN.md section 2).
+# BEAMGUIDE_SKIP_MODULES (developers only) leaves folders out of a build tree.
+set(BEAMGUIDE_SKIP_MODULES "" CACHE STRING "Module folders to leave out (developer builds)")
 set(BEAMGUIDE_MODULES common control guidance vision sim/arm sim/optics sim/loop data)
+list(REMOVE_ITEM BEAMGUIDE_MODULES ${BEAMGUIDE_SKIP_MODULES})
 foreach(m ${BEAMGUIDE_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${m}/CMakeLists.txt)
     add_subdirectory(${m})

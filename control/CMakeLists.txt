@@ -1,3 +1,4 @@
 beamguide_module(beamguide_control
-  SOURCES kinematics.cc
+  SOURCES kinematics.cc trig_table.cc damped_inverse.cc joint_limits.cc endpoint_follower.cc
+          joint_feedback.cc theta1_estimator.cc supervisor.cc
   LINK beamguide_common Eigen3::Eigen)

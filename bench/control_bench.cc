@@ -1,0 +1,49 @@
+// One full control step of the endpoint follower: measured offset and encoder
+// count in, joint speed references out (Eq. 1 with limits). The paper's cycle
+// was 0.8 ms on an LSI-11.
+#include <benchmark/benchmark.h>
+
+#include "control/endpoint_follower.h"
+#include "control/joint_feedback.h"
+
+namespace {
+
+using beamguide::control::EndpointFollower;
+
+void RunFollower(benchmark::State& state, bool use_lookup_table) {
+  EndpointFollower::Params p;
+  p.use_lookup_table = use_lookup_table;
+  p.ki_x_per_s2 = 100.0;
+  p.ki_y_per_s2 = 100.0;
+  p.feedforward_gain = 1.0;
+  EndpointFollower follower(p);
+  EndpointFollower::Input in;
+  in.encoder2_count = 128;
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    // vary the inputs so nothing is hoisted out of the loop
+    in.offset_T_m = {1e-4 * static_cast<double>(k & 7), -1e-4 * static_cast<double>(k & 3)};
+    in.encoder2_count = 120 + (k & 15);
+    const auto out = follower.Step(in);
+    benchmark::DoNotOptimize(out.qd_ref_rad_s);
+    ++k;
+  }
+}
+
+void BM_FollowerStepLookupTable(benchmark::State& state) { RunFollower(state, true); }
+void BM_FollowerStepStdSinCos(benchmark::State& state) { RunFollower(state, false); }
+BENCHMARK(BM_FollowerStepLookupTable);
+BENCHMARK(BM_FollowerStepStdSinCos);
+
+void BM_JointFeedbackMoveTo(benchmark::State& state) {
+  beamguide::control::JointFeedbackController ctl({});
+  Eigen::Vector2d q(0.3, 1.5);
+  for (auto _ : state) {
+    const auto out = ctl.MoveTo({0.5, 0.5}, q);
+    benchmark::DoNotOptimize(out.qd_ref_rad_s);
+    q[1] += 1e-6;
+  }
+}
+BENCHMARK(BM_JointFeedbackMoveTo);
+
+}  // namespace

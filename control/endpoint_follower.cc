@@ -1,0 +1,86 @@
+#include "control/endpoint_follower.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace beamguide::control {
+
+void EndpointFollower::Params::Validate() const {
+  geometry.Validate();
+  encoder2.Validate();
+  RequirePositive(period_s, "follower.period_s");
+  RequireNonNegative(kp_x_per_s, "follower.kp_x_per_s");
+  RequireNonNegative(kp_y_per_s, "follower.kp_y_per_s");
+  RequireNonNegative(ki_x_per_s2, "follower.ki_x_per_s2");
+  RequireNonNegative(ki_y_per_s2, "follower.ki_y_per_s2");
+  RequireInRange(feedforward_gain, 0.0, 2.0, "follower.feedforward_gain");
+  RequirePositive(max_integral_m_s, "follower.max_integral_m_s");
+  limits.Validate();
+  singularity.Validate();
+}
+
+EndpointFollower::EndpointFollower(const Params& params)
+    : params_(params), encoder2_((params.Validate(), params.encoder2)), table_(params.encoder2.counts_per_rev) {}
+
+void EndpointFollower::Reset() {
+  integral_m_.setZero();
+  previous_qd_.setZero();
+}
+
+EndpointFollower::Output EndpointFollower::Step(const Input& in) {
+  const Params& p = params_;
+  const Eigen::Vector2d e = in.offset_valid ? in.offset_T_m : Eigen::Vector2d::Zero();
+
+  // tool-frame law, per axis
+  const Eigen::Vector2d kp(p.kp_x_per_s, p.kp_y_per_s);
+  const Eigen::Vector2d ki(p.ki_x_per_s2, p.ki_y_per_s2);
+  Eigen::Vector2d integral_term = ki.cwiseProduct(integral_m_);
+  Output out;
+  out.v_T_m_s = kp.cwiseProduct(e) + integral_term + p.feedforward_gain * in.beam_velocity_T_m_s;
+
+  // sin, cos of theta2 from the coarse encoder: LUT (the paper) or libm
+  double s2, c2;
+  if (p.use_lookup_table) {
+    s2 = table_.Sin(in.encoder2_count);
+    c2 = table_.Cos(in.encoder2_count);
+  } else {
+    const double theta2 = encoder2_.Angle(in.encoder2_count);
+    s2 = std::sin(theta2);
+    c2 = std::cos(theta2);
+  }
+
+  // Eq. (1), or damped least squares near the singularity
+  Eigen::Vector2d qd;
+  const double lambda2 = DampingSquared(p.singularity, s2);
+  if (lambda2 == 0.0) {
+    qd = Eq1ToolRateToJointRate(p.geometry, s2, c2, out.v_T_m_s);
+  } else {
+    Eigen::Matrix2d j_t;
+    j_t << p.geometry.link1_length_m * s2, 0.0,  //
+        p.geometry.link2_length_m + p.geometry.link1_length_m * c2, p.geometry.link2_length_m;
+    qd = DampedLeastSquares(j_t, lambda2, out.v_T_m_s);
+    out.near_singular = true;
+  }
+
+  const LimitResult limited = ApplyJointLimits(p.limits, qd, previous_qd_, p.period_s);
+  out.qd_ref_rad_s = limited.qd_rad_s;
+  out.speed_limited = limited.speed_limited;
+  out.accel_limited = limited.accel_limited;
+  previous_qd_ = out.qd_ref_rad_s;
+
+  // integrate the error unless the output is limited (anti-windup)
+  if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
+    integral_m_ += e * p.period_s;
+    for (int i = 0; i < 2; ++i) {
+      if (ki[i] > 0.0) {
+        const double bound = p.max_integral_m_s / ki[i];
+        integral_m_[i] = std::clamp(integral_m_[i], -bound, bound);
+      } else {
+        integral_m_[i] = 0.0;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace beamguide::control

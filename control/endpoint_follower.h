@@ -1,0 +1,95 @@
+// EndpointFollower: the paper's tool-frame resolved-motion-rate law (Eq. 1).
+//
+// Input: the measured beam offset e_T (the spot relative to the tool point,
+// expressed in the tool frame T, metres), the coarse joint-2 encoder count, and
+// optionally the beam velocity announced by the guidance system (rotated into
+// T by the caller). Per tool axis i in {x, y}:
+//
+//   v_i = kp_i e_i + ki_i integral(e_i) + kff v_beam_i           (tool-point velocity in T)
+//   qd  = Eq. (1)(s2, c2) v                                       (s2, c2 from the encoder LUT)
+//
+// With ki = kff = 0 this is the 1987 law: a proportional follower whose steady
+// lag behind a beam moving at speed v is v / kp. Integral action or the
+// feed-forward remove that lag. Near theta2 = 0 / pi the inverse is replaced
+// by damped least squares (control/damped_inverse.h) and `near_singular` is set.
+// The integrator stops while the output is limited (anti-windup).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "control/damped_inverse.h"
+#include "control/encoder.h"
+#include "control/joint_limits.h"
+#include "control/kinematics.h"
+#include "control/trig_table.h"
+
+namespace beamguide::control {
+
+class EndpointFollower {
+ public:
+  struct Params {
+    TwoLinkGeometry geometry;        // the controller's nominal model
+    Encoder::Params encoder2;        // joint-2 encoder (512 counts in the paper)
+    bool use_lookup_table = true;    // false: std::sin / std::cos of the count angle
+    double period_s = 0.0008;        // control cycle (the paper's 0.8 ms)
+    double kp_x_per_s = 30.0;        // proportional gain along link 2 (stiff axis)
+    double kp_y_per_s = 30.0;        // proportional gain across link 2 (flexible axis)
+    double ki_x_per_s2 = 0.0;        // integral gains
+    double ki_y_per_s2 = 0.0;
+    double feedforward_gain = 0.0;   // 0: no feed-forward of the beam velocity, 1: full
+    double max_integral_m_s = 0.25;  // clamp on each integral term's contribution (m/s)
+    JointLimits limits;
+    SingularityParams singularity;
+
+    template <class V>
+    void VisitFields(V& v) {
+      v.Child("geometry", geometry);
+      v.Child("encoder2", encoder2);
+      v("use_lookup_table", use_lookup_table);
+      v("period_s", period_s);
+      v("kp_x_per_s", kp_x_per_s);
+      v("kp_y_per_s", kp_y_per_s);
+      v("ki_x_per_s2", ki_x_per_s2);
+      v("ki_y_per_s2", ki_y_per_s2);
+      v("feedforward_gain", feedforward_gain);
+      v("max_integral_m_s", max_integral_m_s);
+      v.Child("limits", limits);
+      v.Child("singularity", singularity);
+    }
+    void Validate() const;
+  };
+
+  struct Input {
+    Eigen::Vector2d offset_T_m = Eigen::Vector2d::Zero();  // spot minus tool point, in T
+    bool offset_valid = true;            // false: hold the integral, use zero error
+    std::int64_t encoder2_count = 0;
+    Eigen::Vector2d beam_velocity_T_m_s = Eigen::Vector2d::Zero();  // announced, rotated into T
+  };
+
+  struct Output {
+    Eigen::Vector2d qd_ref_rad_s = Eigen::Vector2d::Zero();
+    Eigen::Vector2d v_T_m_s = Eigen::Vector2d::Zero();  // commanded tool velocity before limits
+    bool near_singular = false;
+    bool speed_limited = false;
+    bool accel_limited = false;
+  };
+
+  explicit EndpointFollower(const Params& params);
+
+  Output Step(const Input& input);
+  void Reset();
+  // Bumpless transfer: start from the speed the previous law was sending.
+  void SetPreviousOutput(const Eigen::Vector2d& qd_rad_s) { previous_qd_ = qd_rad_s; }
+  const Params& params() const { return params_; }
+  Eigen::Vector2d integral_m() const { return integral_m_; }
+
+ private:
+  Params params_;
+  Encoder encoder2_;
+  TrigTable table_;
+  Eigen::Vector2d integral_m_ = Eigen::Vector2d::Zero();  // integral of e, m*s
+  Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace beamguide::control

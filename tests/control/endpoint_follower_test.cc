@@ -1,0 +1,174 @@
+#include "control/endpoint_follower.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ideal_arm.h"
+
+namespace beamguide::control {
+namespace {
+
+using testing::IdealArm;
+
+constexpr double kDt = 0.0008;
+
+struct RunResult {
+  Eigen::Vector2d final_offset_T;  // spot minus tool, in T, at the end
+  Eigen::Vector2d final_beam_v_T;  // beam velocity in T at the end
+  double max_speed1 = 0, max_speed2 = 0, max_accel1 = 0, max_accel2 = 0;
+  bool any_near_singular = false;
+};
+
+// Drives the ideal arm after a beam that starts at the tip and moves at v_W.
+RunResult Follow(EndpointFollower::Params params, const Eigen::Vector2d& v_W, double duration_s) {
+  params.period_s = kDt;
+  EndpointFollower follower(params);
+  IdealArm arm;
+  const Encoder encoder(params.encoder2);
+  const Eigen::Vector2d start = arm.tip_W();
+  RunResult r;
+  Eigen::Vector2d previous = Eigen::Vector2d::Zero();
+  const int ticks = static_cast<int>(std::lround(duration_s / kDt));
+  for (int k = 0; k < ticks; ++k) {
+    const Eigen::Vector2d beam = start + v_W * (k * kDt);
+    EndpointFollower::Input in;
+    in.offset_T_m = arm.OffsetT(beam);
+    in.encoder2_count = encoder.Count(arm.q[1]);
+    in.beam_velocity_T_m_s = WorldToTool(arm.q[0] + arm.q[1], v_W);
+    const auto out = follower.Step(in);
+    r.max_speed1 = std::fmax(r.max_speed1, std::fabs(out.qd_ref_rad_s[0]));
+    r.max_speed2 = std::fmax(r.max_speed2, std::fabs(out.qd_ref_rad_s[1]));
+    r.max_accel1 = std::fmax(r.max_accel1, std::fabs(out.qd_ref_rad_s[0] - previous[0]) / kDt);
+    r.max_accel2 = std::fmax(r.max_accel2, std::fabs(out.qd_ref_rad_s[1] - previous[1]) / kDt);
+    r.any_near_singular |= out.near_singular;
+    previous = out.qd_ref_rad_s;
+    arm.Step(out.qd_ref_rad_s, kDt);
+  }
+  const Eigen::Vector2d beam_end = start + v_W * (ticks * kDt);
+  r.final_offset_T = arm.OffsetT(beam_end);
+  r.final_beam_v_T = WorldToTool(arm.q[0] + arm.q[1], v_W);
+  return r;
+}
+
+// The 1987 law is a proportional follower: a beam moving at v leaves a
+// steady lag of v / kp along each tool axis (here kp = 30 /s, v = 0.1 m/s:
+// 3.3 mm). The coarse 512-count theta2 only rescales Eq. (1) slightly, which
+// the loop absorbs: the lag matches v / kp within 2%.
+TEST(EndpointFollower, ProportionalLawLagsByVelocityOverGain) {
+  EndpointFollower::Params p;
+  p.kp_x_per_s = 30.0;
+  p.kp_y_per_s = 20.0;
+  const Eigen::Vector2d v_W(0.06, -0.08);  // 0.1 m/s
+  const RunResult r = Follow(p, v_W, 1.5);
+  const Eigen::Vector2d expected(r.final_beam_v_T.x() / p.kp_x_per_s, r.final_beam_v_T.y() / p.kp_y_per_s);
+  EXPECT_LT((r.final_offset_T - expected).norm(), 0.02 * expected.norm())
+      << "offset " << r.final_offset_T.transpose() << " expected " << expected.transpose();
+}
+
+TEST(EndpointFollower, IntegralActionRemovesTheLag) {
+  EndpointFollower::Params p;
+  p.ki_x_per_s2 = 200.0;
+  p.ki_y_per_s2 = 200.0;
+  const RunResult r = Follow(p, {0.06, -0.08}, 3.0);
+  // The lag of v / kp = 3.3 mm is gone. What remains (measured 0.078 mm) is the
+  // type-2 loop's acceleration error: v_T turns with the arm (omega ~ 0.13 rad/s),
+  // so a_T ~ omega v = 0.013 m/s^2 and e ~ a_T / ki = 0.065 mm.
+  EXPECT_LT(r.final_offset_T.norm(), 0.1e-3);
+}
+
+TEST(EndpointFollower, FeedForwardRemovesTheLag) {
+  EndpointFollower::Params p;
+  p.feedforward_gain = 1.0;
+  const RunResult r = Follow(p, {0.06, -0.08}, 1.5);
+  // left: Eq. (1) evaluated at the count centre instead of the true theta2
+  EXPECT_LT(r.final_offset_T.norm(), 0.1e-3);
+  p.use_lookup_table = false;  // same law through std::sin / std::cos
+  const RunResult r2 = Follow(p, {0.06, -0.08}, 1.5);
+  EXPECT_LT((r.final_offset_T - r2.final_offset_T).norm(), 1e-9);
+}
+
+TEST(EndpointFollower, ConvergesOntoAStillBeamAndRespectsItsLimits) {
+  EndpointFollower::Params p;
+  p.limits.max_speed1_rad_s = 0.5;
+  p.limits.max_speed2_rad_s = 0.6;
+  p.limits.max_accel1_rad_s2 = 5.0;
+  p.limits.max_accel2_rad_s2 = 6.0;
+  p.period_s = kDt;
+  EndpointFollower follower(p);
+  IdealArm arm;
+  const Encoder encoder(p.encoder2);
+  const Eigen::Vector2d beam = arm.tip_W() + Eigen::Vector2d(0.05, 0.04);  // 64 mm away
+  Eigen::Vector2d previous = Eigen::Vector2d::Zero();
+  bool was_limited = false;
+  for (int k = 0; k < 4000; ++k) {
+    EndpointFollower::Input in;
+    in.offset_T_m = arm.OffsetT(beam);
+    in.encoder2_count = encoder.Count(arm.q[1]);
+    const auto out = follower.Step(in);
+    ASSERT_LE(std::fabs(out.qd_ref_rad_s[0]), 0.5 + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_ref_rad_s[1]), 0.6 + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_ref_rad_s[0] - previous[0]), 5.0 * kDt + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_ref_rad_s[1] - previous[1]), 6.0 * kDt + 1e-12);
+    was_limited |= out.speed_limited || out.accel_limited;
+    previous = out.qd_ref_rad_s;
+    arm.Step(out.qd_ref_rad_s, kDt);
+  }
+  EXPECT_TRUE(was_limited);
+  EXPECT_LT(arm.OffsetT(beam).norm(), 1e-6);
+}
+
+// At theta2 -> 0 Eq. (1) divides by ~0; the damped inverse keeps the joint
+// speeds bounded by |v| / (2 lambda) and says so.
+TEST(EndpointFollower, StaysBoundedAndReportsNearTheSingularity) {
+  EndpointFollower::Params p;
+  p.limits.max_speed1_rad_s = 1e3;
+  p.limits.max_speed2_rad_s = 1e3;
+  p.limits.max_accel1_rad_s2 = 1e9;
+  p.limits.max_accel2_rad_s2 = 1e9;
+  EndpointFollower follower(p);
+  for (std::int64_t count : {0, -1, 255, 256, 1}) {  // theta2 = +-0.35 deg and 180 +- 0.35 deg
+    follower.Reset();
+    EndpointFollower::Input in;
+    in.offset_T_m = {0.003, 0.003};
+    in.encoder2_count = count;
+    const auto out = follower.Step(in);
+    EXPECT_TRUE(out.near_singular) << count;
+    const double bound = out.v_T_m_s.norm() / (2.0 * p.singularity.lambda_max_m);
+    EXPECT_LE(out.qd_ref_rad_s.norm(), bound * 1.0001) << count;
+  }
+  follower.Reset();
+  EndpointFollower::Input in;
+  in.encoder2_count = 128;  // 90 deg: far from singular
+  in.offset_T_m = {0.003, 0.0};
+  EXPECT_FALSE(follower.Step(in).near_singular);
+}
+
+TEST(EndpointFollower, BadParametersNameTheField) {
+  auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
+    try {
+      EndpointFollower f(p);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  EndpointFollower::Params p;
+  p.geometry.link2_length_m = -0.75;
+  expect_names(p, "link2_length_m");
+  p = {};
+  p.encoder2.counts_per_rev = 0;
+  expect_names(p, "counts_per_rev");
+  p = {};
+  p.kp_y_per_s = std::nan("");
+  expect_names(p, "kp_y_per_s");
+  p = {};
+  p.period_s = 0.0;
+  expect_names(p, "period_s");
+  p = {};
+  p.limits.max_speed2_rad_s = -1.0;
+  expect_names(p, "max_speed2_rad_s");
+}
+
+}  // namespace
+}  // namespace beamguide::control
