@@ -15,6 +15,11 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(ki_y_per_s2, "follower.ki_y_per_s2");
   RequireInRange(feedforward_gain, 0.0, 2.0, "follower.feedforward_gain");
   RequirePositive(max_integral_m_s, "follower.max_integral_m_s");
+  RequireNonNegative(damping_gain_x_per_s, "follower.damping_gain_x_per_s");
+  RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
+  RequirePositive(deflection_highpass_hz, "follower.deflection_highpass_hz");
+  RequirePositive(deflection_lowpass_hz, "follower.deflection_lowpass_hz");
+  RequireNonNegative(hub_lag_s, "follower.hub_lag_s");
   limits.Validate();
   singularity.Validate();
 }
@@ -25,6 +30,12 @@ EndpointFollower::EndpointFollower(const Params& params)
 void EndpointFollower::Reset() {
   integral_m_.setZero();
   previous_qd_.setZero();
+  hub_velocity_model_.setZero();
+  hub_minus_beam_m_.setZero();
+  raw_previous_.setZero();
+  highpassed_.setZero();
+  deflection_.setZero();
+  estimator_started_ = false;
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {
@@ -37,6 +48,23 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   Eigen::Vector2d integral_term = ki.cwiseProduct(integral_m_);
   Output out;
   out.v_T_m_s = kp.cwiseProduct(e) + integral_term + p.feedforward_gain * in.beam_velocity_T_m_s;
+
+  // deflection estimate d_hat = LP(HP(integral(v_beam - v_hub) - e)), see the header
+  const Eigen::Vector2d g(p.damping_gain_x_per_s, p.damping_gain_y_per_s);
+  if (in.offset_valid) {
+    const Eigen::Vector2d raw = -hub_minus_beam_m_ - e;
+    if (!estimator_started_) {
+      raw_previous_ = raw;
+      estimator_started_ = true;
+    }
+    const double a_hp = 1.0 / (1.0 + 2.0 * M_PI * p.deflection_highpass_hz * p.period_s);
+    highpassed_ = a_hp * (highpassed_ + raw - raw_previous_);
+    raw_previous_ = raw;
+    const double b_lp = 1.0 - std::exp(-2.0 * M_PI * p.deflection_lowpass_hz * p.period_s);
+    deflection_ += b_lp * (highpassed_ - deflection_);
+  }
+  out.deflection_T_m = deflection_;
+  out.v_T_m_s += g.cwiseProduct(deflection_);
 
   // sin, cos of theta2 from the coarse encoder: LUT (the paper) or libm
   double s2, c2;
@@ -67,6 +95,15 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   out.speed_limited = limited.speed_limited;
   out.accel_limited = limited.accel_limited;
   previous_qd_ = out.qd_ref_rad_s;
+
+  // hub motion model: the tool velocity the limited joint rates command,
+  // through the velocity loop's lag, relative to the announced beam velocity
+  const Eigen::Vector2d v_cmd_T(p.geometry.link1_length_m * s2 * out.qd_ref_rad_s[0],
+                                (p.geometry.link2_length_m + p.geometry.link1_length_m * c2) * out.qd_ref_rad_s[0] +
+                                    p.geometry.link2_length_m * out.qd_ref_rad_s[1]);
+  const double b_hub = p.hub_lag_s > 0.0 ? 1.0 - std::exp(-p.period_s / p.hub_lag_s) : 1.0;
+  hub_velocity_model_ += b_hub * (v_cmd_T - hub_velocity_model_);
+  hub_minus_beam_m_ += (hub_velocity_model_ - in.beam_velocity_T_m_s) * p.period_s;
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {

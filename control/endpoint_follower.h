@@ -10,7 +10,25 @@
 //
 // With ki = kff = 0 this is the 1987 law: a proportional follower whose steady
 // lag behind a beam moving at speed v is v / kp. Integral action or the
-// feed-forward remove that lag. Near theta2 = 0 / pi the inverse is replaced
+// feed-forward remove that lag.
+//
+// Flexible axis: deflection feedback. The sensor sits at the tip of a lightly
+// damped link driven at its hub (a non-collocated pair). With the hub velocity
+// v as input, the tip deflection d obeys d'' + 2 z w d' + w^2 d = -v', and the
+// proportional term alone feeds -kp d' back: it REMOVES damping (unstable for
+// kp > ~2 z w, 3.5 /s on the koren1987 arm). Commanding v = +g d instead (the
+// hub moves WITH the tip's deflection) adds damping g. d is not measured, but
+// the tip offset is, and the hub's own motion is known from what we commanded:
+//   d_hat = HP( integral(v_beam - v_hub_model) dt - e )
+// where v_hub_model is the commanded tool velocity J_T qd through the velocity
+// loop's lag, and the high-pass (deflection_highpass_hz, below the mode)
+// removes the drift of that open-loop integral (backlash, speed error, the
+// beam's unannounced motion). A low-pass (deflection_lowpass_hz) keeps the
+// higher modes and pixel noise out. Then
+//   v_i += damping_gain_i d_hat_i,
+// which gives the closed-loop mode a damping of about 2 z w + g - kp. A
+// one-mode model (6 Hz, z = 0.047, 1.6 ms sensing delay) settles an impulse into
+// 0.12 mm in 0.21 s with kp = 20, g = 40 against 1.14 s with the joints held. Near theta2 = 0 / pi the inverse is replaced
 // by damped least squares (control/damped_inverse.h) and `near_singular` is set.
 // The integrator stops while the output is limited (anti-windup).
 #pragma once
@@ -39,6 +57,11 @@ class EndpointFollower {
     double ki_y_per_s2 = 0.0;
     double feedforward_gain = 0.0;   // 0: no feed-forward of the beam velocity, 1: full
     double max_integral_m_s = 0.25;  // clamp on each integral term's contribution (m/s)
+    double damping_gain_x_per_s = 0.0;   // deflection feedback g (0: the paper's law)
+    double damping_gain_y_per_s = 0.0;
+    double deflection_highpass_hz = 1.0;
+    double deflection_lowpass_hz = 30.0;
+    double hub_lag_s = 0.003;            // model of the joint velocity loop's time constant
     JointLimits limits;
     SingularityParams singularity;
 
@@ -54,6 +77,11 @@ class EndpointFollower {
       v("ki_y_per_s2", ki_y_per_s2);
       v("feedforward_gain", feedforward_gain);
       v("max_integral_m_s", max_integral_m_s);
+      v("damping_gain_x_per_s", damping_gain_x_per_s);
+      v("damping_gain_y_per_s", damping_gain_y_per_s);
+      v("deflection_highpass_hz", deflection_highpass_hz);
+      v("deflection_lowpass_hz", deflection_lowpass_hz);
+      v("hub_lag_s", hub_lag_s);
       v.Child("limits", limits);
       v.Child("singularity", singularity);
     }
@@ -70,6 +98,7 @@ class EndpointFollower {
   struct Output {
     Eigen::Vector2d qd_ref_rad_s = Eigen::Vector2d::Zero();
     Eigen::Vector2d v_T_m_s = Eigen::Vector2d::Zero();  // commanded tool velocity before limits
+    Eigen::Vector2d deflection_T_m = Eigen::Vector2d::Zero();  // d_hat (filtered)
     bool near_singular = false;
     bool speed_limited = false;
     bool accel_limited = false;
@@ -90,6 +119,13 @@ class EndpointFollower {
   TrigTable table_;
   Eigen::Vector2d integral_m_ = Eigen::Vector2d::Zero();  // integral of e, m*s
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
+  // deflection estimator state
+  Eigen::Vector2d hub_velocity_model_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d hub_minus_beam_m_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d raw_previous_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d highpassed_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
+  bool estimator_started_ = false;
 };
 
 }  // namespace beamguide::control
