@@ -1,0 +1,213 @@
+#include "data/dataset_writer.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "data/csv.h"
+
+namespace beamguide::data {
+
+namespace fs = std::filesystem;
+
+void DatasetWriter::Params::Validate() const {
+  RequireInRange(png_compression, 0, 9, "dataset_writer.png_compression");
+  if (queue_frames < 1) throw ConfigError("dataset_writer.queue_frames must be >= 1");
+}
+
+DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest)
+    : DatasetWriter(std::move(folder), std::move(manifest), Params{}) {}
+
+DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest, Params params)
+    : folder_(std::move(folder)), manifest_(std::move(manifest)), params_(params) {
+  params_.Validate();
+  if (manifest_.bit_depth < 1 || manifest_.bit_depth > 16) {
+    throw ConfigError("dataset manifest bit_depth must be in 1..16");
+  }
+  for (const auto& c : manifest_.extra_columns) {
+    if (!IsPlainCell(c) || c.empty()) throw ConfigError("dataset extra column name '" + c + "' is not a plain CSV cell");
+  }
+  manifest_.camera.width_px = manifest_.width_px;
+  manifest_.camera.height_px = manifest_.height_px;
+  manifest_.frame_count = 0;
+  manifest_.complete = false;
+
+  // refuse to mix with an existing dataset
+  std::error_code ec;
+  const fs::path dir(folder_);
+  if (!params_.overwrite &&
+      (fs::exists(dir / kManifestFile, ec) || fs::exists(dir / kFramesCsv, ec))) {
+    throw InputError(folder_ + ": already holds a dataset (refusing to overwrite)");
+  }
+  fs::create_directories(dir / kFramesDir, ec);
+  if (ec) throw InputError(folder_ + ": cannot create folder: " + ec.message());
+  if (params_.overwrite) {
+    for (const auto& entry : fs::directory_iterator(dir / kFramesDir, ec)) fs::remove(entry.path(), ec);
+  }
+
+  // provisional manifest: claims no frames
+  WriteFileAtomic((dir / kManifestFile).string(), manifest_.ToYaml());
+
+  const std::string csv_path = (dir / kFramesCsv).string();
+  csv_ = std::fopen(csv_path.c_str(), "wb");
+  if (!csv_) throw InputError("cannot open " + csv_path + " for writing");
+  std::string header;
+  for (const auto& c : CoreColumns()) header += (header.empty() ? "" : ",") + c;
+  for (const auto& c : manifest_.extra_columns) header += "," + c;
+  header += "\n";
+  if (std::fputs(header.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
+    throw InputError("cannot write " + csv_path);
+  }
+
+  png_flags_ = {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression, cv::IMWRITE_PNG_STRATEGY,
+                cv::IMWRITE_PNG_STRATEGY_DEFAULT};
+  if (params_.background) worker_ = std::thread([this] { WorkerLoop(); });
+}
+
+DatasetWriter::~DatasetWriter() {
+  try {
+    Finish();
+  } catch (...) {
+    // a destructor must not throw; rows already flushed stay readable
+  }
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    worker_.join();
+  }
+  if (csv_) std::fclose(csv_);
+}
+
+void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTruth* truth,
+                           const std::vector<std::string>& extras, const std::string& condition) {
+  if (finished_) throw InputError(folder_ + ": Append after Finish");
+  RethrowWorkerError();
+  const std::string what = folder_ + ": frame " + std::to_string(frame.index);
+  const cv::Mat& img = frame.image;
+  if (img.empty() || img.channels() != 1 || (img.depth() != CV_8U && img.depth() != CV_16U)) {
+    throw InputError(what + ": image must be CV_8UC1 or CV_16UC1");
+  }
+  if (img.cols != manifest_.width_px || img.rows != manifest_.height_px) {
+    throw InputError(what + ": image is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                     ", dataset is " + std::to_string(manifest_.width_px) + "x" +
+                     std::to_string(manifest_.height_px));
+  }
+  if (manifest_.has_truth && !truth) throw InputError(what + ": the dataset has truth but none was given");
+  if (extras.size() != manifest_.extra_columns.size()) {
+    throw InputError(what + ": " + std::to_string(extras.size()) + " extra values for " +
+                     std::to_string(manifest_.extra_columns.size()) + " extra columns");
+  }
+  if (!condition.empty() && !manifest_.FindCondition(condition)) {
+    throw InputError(what + ": unknown condition '" + condition + "'");
+  }
+  if (!IsPlainCell(condition)) throw InputError(what + ": condition id is not a plain CSV cell");
+
+  // the row, fully formatted now
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(queued_));
+  Job job;
+  job.file = std::string(kFramesDir) + "/" + name;
+  std::string& r = job.row;
+  r = std::to_string(frame.index) + "," + FormatDouble(frame.time_s) + "," + job.file + "," + condition;
+  if (manifest_.has_truth) {
+    const vision::SpotTruth& t = *truth;
+    r += std::string(",") + (t.beam_on ? "1" : "0") + "," + (t.on_active_area ? "1" : "0");
+    for (double v : {t.u_px, t.v_px, t.x_m, t.y_m, t.signal_e, t.sigma_u_px, t.sigma_v_px, t.incidence_rad}) {
+      r += "," + FormatDouble(v);
+    }
+  } else {
+    r += ",,,,,,,,,,";
+  }
+  for (const auto& e : extras) {
+    if (!IsPlainCell(e)) throw InputError(what + ": extra value '" + e + "' is not a plain CSV cell");
+    r += "," + e;
+  }
+  r += "\n";
+  ++queued_;
+
+  if (!params_.background) {
+    job.image = img;
+    WriteJob(job);
+    return;
+  }
+  job.image = img.clone();
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [&] {
+      return queue_.size() < static_cast<std::size_t>(params_.queue_frames) || worker_error_;
+    });
+    if (worker_error_) std::rethrow_exception(worker_error_);
+    queue_.push_back(std::move(job));
+  }
+  cv_.notify_all();
+}
+
+void DatasetWriter::WriteJob(const Job& job) {
+  // the frame first, under a temporary name, then renamed: a PNG that exists is whole
+  const fs::path final_path = fs::path(folder_) / job.file;
+  const std::string tmp = final_path.string() + ".part";
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", job.image, png, png_flags_)) throw InputError("cannot encode " + final_path.string());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw InputError("cannot open " + tmp + " for writing");
+  const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
+  if (std::fclose(f) != 0 || !ok) throw InputError("cannot write " + tmp);
+  if (std::rename(tmp.c_str(), final_path.c_str()) != 0) throw InputError("cannot rename " + tmp);
+  // then its row, flushed
+  if (std::fputs(job.row.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
+    throw InputError("cannot append to " + (fs::path(folder_) / kFramesCsv).string());
+  }
+  ++written_;
+}
+
+void DatasetWriter::WorkerLoop() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+      if (queue_.empty()) return;
+      job = std::move(queue_.front());
+    }
+    try {
+      WriteJob(job);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      worker_error_ = std::current_exception();
+      queue_.clear();
+      cv_.notify_all();
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.pop_front();
+    }
+    cv_.notify_all();
+  }
+}
+
+void DatasetWriter::RethrowWorkerError() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (worker_error_) std::rethrow_exception(worker_error_);
+}
+
+std::int64_t DatasetWriter::Finish() {
+  if (finished_) return written_;
+  if (params_.background) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [&] { return queue_.empty() || worker_error_; });
+  }
+  finished_ = true;
+  RethrowWorkerError();
+  manifest_.frame_count = written_;
+  manifest_.complete = true;
+  WriteFileAtomic((fs::path(folder_) / kManifestFile).string(), manifest_.ToYaml());
+  return written_;
+}
+
+}  // namespace beamguide::data

@@ -1,0 +1,105 @@
+// Streaming, crash-safe writer of a dataset folder (data/FORMAT.md).
+//
+//   data::DatasetManifest m;                 // size, bit depth, camera, truth, extras
+//   m.width_px = m.height_px = 128; m.has_truth = true;
+//   m.extra_columns = {"theta1_rad", "theta2_rad", "beam_x_m", "beam_y_m", "mode"};
+//   data::DatasetWriter writer("out/run1.dataset", m);
+//   for (...) writer.Append(frame, &truth, {FormatDouble(q1), ..., "endpoint"});
+//   writer.Finish();                         // manifest: frame_count, complete: true
+//
+// Order of writes, so that a crash never leaves a manifest claiming frames that
+// are not there: the manifest is written first with frame_count 0 and complete:
+// false; each frame's PNG is written to a temporary name and renamed; only then
+// is its frames.csv row appended and flushed; Finish() replaces the manifest
+// atomically (write then rename) with the row count and complete: true. After a
+// crash every row of frames.csv names a whole PNG and readers recover them.
+//
+// PNG encoding and file writes run on a background thread by default (bounded
+// queue), so a recorded closed-loop run pays about one image copy per frame.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "data/dataset.h"
+#include "vision/image_frame.h"
+
+namespace beamguide::data {
+
+class DatasetWriter {
+ public:
+  struct Params {
+    int png_compression = 1;     // 0..9; 1 is fast and still lossless
+    bool overwrite = false;      // replace an existing dataset folder's files
+    bool background = true;      // encode and write on a worker thread
+    int queue_frames = 256;      // frames waiting for the worker before Append blocks
+
+    template <class V>
+    void VisitFields(V& v) {
+      v("png_compression", png_compression);
+      v("overwrite", overwrite);
+      v("background", background);
+      v("queue_frames", queue_frames);
+    }
+    void Validate() const;
+  };
+
+  // Creates `folder` (and frames/) and writes the provisional manifest. A folder
+  // that already holds a manifest.yaml or frames.csv is an InputError unless
+  // params.overwrite. `manifest.frame_count` / `complete` are ignored.
+  DatasetWriter(std::string folder, DatasetManifest manifest, Params params);
+  DatasetWriter(std::string folder, DatasetManifest manifest);
+  // Finishes the dataset if Finish() was not called (errors are swallowed).
+  ~DatasetWriter();
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+  // Queues one frame. The image must be CV_8UC1 or CV_16UC1 of the manifest's
+  // size; `truth` may be null only when the manifest has no truth; `extras`
+  // holds one plain cell per manifest extra column; `condition` is a manifest
+  // condition id or empty. Throws InputError on a mismatch or a failed write.
+  void Append(const vision::ImageFrame& frame, const vision::SpotTruth* truth,
+              const std::vector<std::string>& extras = {}, const std::string& condition = "");
+
+  // Waits for every queued frame, then writes the final manifest. Returns the
+  // number of frames. Calling it twice is harmless.
+  std::int64_t Finish();
+
+  std::int64_t frames_queued() const { return queued_; }
+  const std::string& folder() const { return folder_; }
+
+ private:
+  struct Job {
+    cv::Mat image;
+    std::string row;  // everything after the file cell's position is already formatted
+    std::string file;
+  };
+  void WriteJob(const Job& job);
+  void WorkerLoop();
+  void RethrowWorkerError();
+
+  std::string folder_;
+  DatasetManifest manifest_;
+  Params params_;
+  std::FILE* csv_ = nullptr;
+  std::int64_t queued_ = 0;
+  std::int64_t written_ = 0;
+  bool finished_ = false;
+  std::vector<int> png_flags_;
+
+  std::thread worker_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Job> queue_;
+  bool stop_ = false;
+  std::exception_ptr worker_error_;
+};
+
+}  // namespace beamguide::data

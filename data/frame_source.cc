@@ -1,0 +1,490 @@
+#include "data/frame_source.h"
+
+#include <fnmatch.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "common/errors.h"
+#include "data/csv.h"
+
+namespace beamguide::data {
+
+namespace fs = std::filesystem;
+
+void FrameSource::Warn(const std::string& message) const {
+  if (options_.warn) {
+    options_.warn(message);
+  } else {
+    std::cerr << "beamguide: warning: " << message << "\n";
+  }
+}
+
+void FrameSource::Bad(const std::string& message) {
+  if (!options_.skip_bad_frames) throw InputError(message);
+  ++skipped_;
+  Warn(message + " (skipped)");
+}
+
+bool IsImageFileName(const std::string& name) {
+  std::string ext = fs::path(name).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".bmp" || ext == ".pgm";
+}
+
+bool NaturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i]));
+    const bool db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      // compare the digit runs as numbers: strip leading zeros, then length, then text
+      std::size_t is = i, js = j;
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      const int c = a.compare(is, ie - is, b, js, je - js);
+      if (c != 0) return c < 0;
+      i = ie;
+      j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i;
+      ++j;
+    }
+  }
+  if (a.size() - i != b.size() - j) return a.size() - i < b.size() - j;
+  return a < b;
+}
+
+namespace {
+
+std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// A made-up manifest for sources without one: size and depth of the first frame.
+DatasetManifest ManifestFor(const cv::Mat& first) {
+  DatasetManifest m;
+  m.width_px = first.cols;
+  m.height_px = first.rows;
+  m.bit_depth = first.depth() == CV_16U ? 16 : 8;
+  m.camera.width_px = first.cols;
+  m.camera.height_px = first.rows;
+  m.has_truth = false;
+  m.complete = true;
+  return m;
+}
+
+// Converts a decoded image to one grey channel of 8 or 16 bits; empty Mat + reason if it cannot.
+cv::Mat ToGrey(const cv::Mat& img, std::string& reason) {
+  if (img.depth() != CV_8U && img.depth() != CV_16U) {
+    reason = "pixel type is neither 8- nor 16-bit unsigned";
+    return {};
+  }
+  if (img.channels() == 1) return img;
+  cv::Mat grey;
+  if (img.channels() == 3) {
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+  } else if (img.channels() == 4) {
+    cv::cvtColor(img, grey, cv::COLOR_BGRA2GRAY);
+  } else {
+    reason = std::to_string(img.channels()) + " channels";
+    return {};
+  }
+  return grey;
+}
+
+// ---------------------------------------------------------------------------
+// our datasets
+class DatasetSource final : public FrameSource {
+ public:
+  DatasetSource(const fs::path& folder, const std::string& path, const ReadOptions& options) : folder_(folder) {
+    options_ = options;
+    info_.kind = "dataset";
+    info_.path = path;
+    const fs::path manifest_path = folder_ / kManifestFile;
+    manifest_name_ = manifest_path.string();
+    std::ifstream mf(manifest_path, std::ios::binary);
+    if (!mf) throw InputError(manifest_name_ + ": cannot read");
+    std::stringstream text;
+    text << mf.rdbuf();
+    info_.manifest = DatasetManifest::FromYaml(text.str(), manifest_name_);
+    const DatasetManifest& m = info_.manifest;
+    info_.frames = m.complete ? m.frame_count : -1;
+
+    csv_name_ = (folder_ / kFramesCsv).string();
+    csv_.open(folder_ / kFramesCsv, std::ios::binary);
+    if (!csv_) throw InputError(csv_name_ + ": missing or unreadable");
+    std::string header;
+    if (!std::getline(csv_, header)) throw InputError(csv_name_ + " line 1: no header");
+    line_ = 1;
+    std::vector<std::string> expected = CoreColumns();
+    expected.insert(expected.end(), m.extra_columns.begin(), m.extra_columns.end());
+    const auto got = SplitCsvLine(StripCr(header));
+    if (got != expected) {
+      std::string want;
+      for (const auto& c : expected) want += (want.empty() ? "" : ",") + c;
+      throw InputError(csv_name_ + " line 1: header does not match the manifest; expected '" + want + "'");
+    }
+    columns_ = expected.size();
+    std::error_code ec;
+    canonical_folder_ = fs::weakly_canonical(folder_, ec);
+    if (!m.complete) {
+      Warn(manifest_name_ + ": the dataset is incomplete (its writer did not finish); reading the rows present");
+    }
+  }
+
+  bool Next(FrameRecord& out) override {
+    const DatasetManifest& m = info_.manifest;
+    for (;;) {
+      std::string line;
+      if (!std::getline(csv_, line)) {
+        CheckCount();
+        return false;
+      }
+      ++line_;
+      const bool cut = csv_.eof();  // the last line had no line break
+      line = StripCr(line);
+      const std::string where = csv_name_ + " line " + std::to_string(line_);
+      if (cut && !m.complete) {
+        // the row a crash interrupted: never a whole frame
+        if (!line.empty()) Warn(where + ": row cut short by an unfinished write (dropped)");
+        CheckCount();
+        return false;
+      }
+      ++rows_;
+      if (line.empty()) {
+        Bad(where + ": empty row");
+        continue;
+      }
+      if (ParseRow(line, where, out)) return true;
+    }
+  }
+
+ private:
+  static std::string StripCr(std::string s) {
+    if (!s.empty() && s.back() == '\r') s.pop_back();
+    return s;
+  }
+
+  void CheckCount() {
+    if (checked_) return;
+    checked_ = true;
+    const DatasetManifest& m = info_.manifest;
+    if (m.complete && rows_ != m.frame_count) {
+      Bad(manifest_name_ + ": frame_count is " + std::to_string(m.frame_count) + " but " + csv_name_ + " has " +
+          std::to_string(rows_) + " rows");
+    }
+  }
+
+  bool ParseRow(const std::string& line, const std::string& where, FrameRecord& out) {
+    const DatasetManifest& m = info_.manifest;
+    const auto cells = SplitCsvLine(line);
+    if (cells.size() != columns_) {
+      Bad(where + ": expected " + std::to_string(columns_) + " cells, found " + std::to_string(cells.size()));
+      return false;
+    }
+    FrameRecord rec;
+    rec.line = line_;
+    auto bad_cell = [&](std::size_t i) {
+      Bad(where + ": column '" + CoreColumns()[i] + "' cannot be read ('" + cells[i] + "')");
+      return false;
+    };
+    if (!ParseInt64(cells[0], rec.frame.index)) return bad_cell(0);
+    if (!ParseDouble(cells[1], rec.frame.time_s)) return bad_cell(1);
+    rec.file = cells[2];
+    rec.condition = cells[3];
+    if (!rec.condition.empty() && !m.FindCondition(rec.condition)) {
+      Bad(where + ": condition '" + rec.condition + "' is not in the manifest");
+      return false;
+    }
+    if (m.has_truth) {
+      vision::SpotTruth& t = rec.truth;
+      if (!ParseFlag(cells[4], t.beam_on)) return bad_cell(4);
+      if (!ParseFlag(cells[5], t.on_active_area)) return bad_cell(5);
+      double* fields[] = {&t.u_px, &t.v_px, &t.x_m, &t.y_m, &t.signal_e, &t.sigma_u_px, &t.sigma_v_px, &t.incidence_rad};
+      for (std::size_t k = 0; k < 8; ++k) {
+        if (!ParseDouble(cells[6 + k], *fields[k])) return bad_cell(6 + k);
+      }
+      rec.has_truth = true;
+    }
+    rec.extras.assign(cells.begin() + static_cast<std::ptrdiff_t>(CoreColumns().size()), cells.end());
+
+    // the file must stay inside the dataset folder
+    const fs::path rel(rec.file);
+    bool escapes = rec.file.empty() || rel.is_absolute() || rel.has_root_name();
+    for (const auto& part : rel) escapes = escapes || part == "..";
+    const fs::path full = folder_ / rel;
+    std::error_code ec;
+    if (!escapes && fs::exists(full, ec)) {
+      const fs::path canon = fs::weakly_canonical(full, ec);
+      const auto mismatch = std::mismatch(canonical_folder_.begin(), canonical_folder_.end(), canon.begin(), canon.end());
+      escapes = mismatch.first != canonical_folder_.end();
+    }
+    if (escapes) {
+      Bad(where + ": file '" + rec.file + "' points outside the dataset folder");
+      return false;
+    }
+    if (!fs::is_regular_file(full, ec)) {
+      Bad(where + ": frame file " + full.string() + " is missing");
+      return false;
+    }
+    const cv::Mat img = cv::imread(full.string(), cv::IMREAD_UNCHANGED);
+    const std::string fwhere = full.string() + " (" + where + ")";
+    if (img.empty()) {
+      Bad(fwhere + ": cannot decode the image (corrupt or not an image)");
+      return false;
+    }
+    if (img.channels() != 1) {
+      Bad(fwhere + ": image has " + std::to_string(img.channels()) + " channels, expected 1");
+      return false;
+    }
+    const int want_depth = m.bit_depth > 8 ? CV_16U : CV_8U;
+    if (img.depth() != want_depth) {
+      Bad(fwhere + ": pixel type does not match bit_depth " + std::to_string(m.bit_depth));
+      return false;
+    }
+    if (img.cols != m.width_px || img.rows != m.height_px) {
+      Bad(fwhere + ": image is " + SizeText(img.cols, img.rows) + ", the manifest says " +
+          SizeText(m.width_px, m.height_px));
+      return false;
+    }
+    rec.frame.image = img;
+    rec.frame.bit_depth = m.bit_depth;
+    out = std::move(rec);
+    return true;
+  }
+
+  fs::path folder_;
+  fs::path canonical_folder_;
+  std::string manifest_name_;
+  std::string csv_name_;
+  std::ifstream csv_;
+  std::size_t columns_ = 0;
+  std::int64_t line_ = 0;
+  std::int64_t rows_ = 0;
+  bool checked_ = false;
+};
+
+// ---------------------------------------------------------------------------
+// a list of image files (folder, glob or one file)
+class ImageListSource final : public FrameSource {
+ public:
+  ImageListSource(std::vector<fs::path> files, const std::string& path, const ReadOptions& options)
+      : files_(std::move(files)) {
+    options_ = options;
+    info_.kind = "images";
+    info_.path = path;
+    info_.frames = static_cast<std::int64_t>(files_.size());
+    // the first readable frame fixes the size
+    while (next_ < files_.size()) {
+      if (Load(next_, first_)) break;
+      ++next_;
+    }
+    if (first_.frame.image.empty()) throw InputError(path + ": no readable image");
+    info_.manifest = ManifestFor(first_.frame.image);
+    info_.manifest.frame_count = info_.frames;
+    have_first_ = true;
+    sized_ = true;
+  }
+
+  bool Next(FrameRecord& out) override {
+    if (have_first_) {
+      have_first_ = false;
+      ++next_;
+      out = std::move(first_);
+      return true;
+    }
+    while (next_ < files_.size()) {
+      const std::size_t i = next_++;
+      if (Load(i, out)) return true;
+    }
+    return false;
+  }
+
+ private:
+  bool Load(std::size_t i, FrameRecord& out) {
+    const std::string name = files_[i].string();
+    const cv::Mat raw = cv::imread(name, cv::IMREAD_UNCHANGED);
+    if (raw.empty()) {
+      Bad(name + ": cannot decode the image (corrupt or not an image)");
+      return false;
+    }
+    std::string reason;
+    cv::Mat img = ToGrey(raw, reason);
+    if (img.empty()) {
+      Bad(name + ": unsupported image (" + reason + ")");
+      return false;
+    }
+    if (raw.channels() != 1 && !warned_colour_) {
+      warned_colour_ = true;
+      Warn(name + ": colour image converted to grey (and any further ones)");
+    }
+    if (sized_) {
+      const DatasetManifest& m = info_.manifest;
+      if (img.cols != m.width_px || img.rows != m.height_px) {
+        Bad(name + ": image is " + SizeText(img.cols, img.rows) + ", the first frame was " +
+            SizeText(m.width_px, m.height_px));
+        return false;
+      }
+      if ((img.depth() == CV_16U) != (m.bit_depth == 16)) {
+        Bad(name + ": bit depth differs from the first frame");
+        return false;
+      }
+    }
+    FrameRecord rec;
+    rec.frame.image = img;
+    rec.frame.index = static_cast<std::int64_t>(i);
+    rec.frame.time_s = 0.0;
+    rec.frame.bit_depth = img.depth() == CV_16U ? 16 : 8;
+    rec.file = name;
+    out = std::move(rec);
+    return true;
+  }
+
+  std::vector<fs::path> files_;
+  std::size_t next_ = 0;
+  FrameRecord first_;
+  bool have_first_ = false;
+  bool sized_ = false;
+  bool warned_colour_ = false;
+};
+
+// ---------------------------------------------------------------------------
+// a video file
+class VideoSource final : public FrameSource {
+ public:
+  VideoSource(const std::string& path, const ReadOptions& options) {
+    options_ = options;
+    // FFmpeg when this OpenCV has it (the other backends print noise on bad files)
+    if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) {
+      capture_.open(path, cv::CAP_FFMPEG);
+    } else {
+      capture_.open(path, cv::CAP_ANY);
+    }
+    info_.kind = "video";
+    info_.path = path;
+    if (!capture_.isOpened()) throw InputError(path + ": cannot open as a video (nor is it an image or dataset)");
+    const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+    info_.frames = count > 0 ? static_cast<std::int64_t>(count) : -1;
+    if (!Read(first_)) throw InputError(path + ": the video has no readable frame");
+    info_.manifest = ManifestFor(first_.frame.image);
+    info_.manifest.frame_count = info_.frames;
+    have_first_ = true;
+  }
+
+  bool Next(FrameRecord& out) override {
+    if (have_first_) {
+      have_first_ = false;
+      out = std::move(first_);
+      return true;
+    }
+    while (Read(out)) {
+      const DatasetManifest& m = info_.manifest;
+      if (out.frame.image.cols == m.width_px && out.frame.image.rows == m.height_px) return true;
+      Bad(out.file + ": frame is " + SizeText(out.frame.image.cols, out.frame.image.rows) +
+          ", the first frame was " + SizeText(m.width_px, m.height_px));
+    }
+    return false;
+  }
+
+ private:
+  bool Read(FrameRecord& out) {
+    for (;;) {
+      cv::Mat raw;
+      const double t_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
+      if (!capture_.read(raw) || raw.empty()) return false;
+      const std::int64_t index = index_++;
+      std::string reason;
+      cv::Mat img = ToGrey(raw, reason);
+      const std::string name = info_.path + " frame " + std::to_string(index);
+      if (img.empty()) {
+        Bad(name + ": unsupported pixels (" + reason + ")");
+        continue;
+      }
+      FrameRecord rec;
+      rec.frame.image = img.isContinuous() ? img : img.clone();
+      rec.frame.index = index;
+      rec.frame.time_s = t_ms / 1000.0;
+      rec.frame.bit_depth = img.depth() == CV_16U ? 16 : 8;
+      rec.file = name;
+      out = std::move(rec);
+      return true;
+    }
+  }
+
+  cv::VideoCapture capture_;
+  std::int64_t index_ = 0;
+  FrameRecord first_;
+  bool have_first_ = false;
+};
+
+std::vector<fs::path> SortedImages(const fs::path& dir, const std::string& pattern) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file(ec)) continue;
+    const std::string name = entry.path().filename().string();
+    if (pattern.empty() ? !IsImageFileName(name) : fnmatch(pattern.c_str(), name.c_str(), 0) != 0) continue;
+    files.push_back(entry.path());
+  }
+  if (ec) throw InputError(dir.string() + ": cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    return NaturalLess(a.filename().string(), b.filename().string());
+  });
+  return files;
+}
+
+}  // namespace
+
+std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path, const ReadOptions& options) {
+  const fs::path p(path);
+  std::error_code ec;
+  const std::string last = p.filename().string();
+  // a glob in the last component
+  if (last.find_first_of("*?[") != std::string::npos && !fs::exists(p, ec)) {
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    if (!fs::is_directory(dir, ec)) throw InputError(path + ": folder " + dir.string() + " does not exist");
+    auto files = SortedImages(dir, last);
+    if (files.empty()) throw InputError(path + ": no file matches");
+    return std::make_unique<ImageListSource>(std::move(files), path, options);
+  }
+  if (!fs::exists(p, ec)) throw InputError(path + ": no such file or folder");
+  if (fs::is_directory(p, ec)) {
+    if (fs::exists(p / kManifestFile, ec)) return std::make_unique<DatasetSource>(p, path, options);
+    if (fs::exists(p / kFramesCsv, ec)) {
+      throw InputError(path + ": has " + std::string(kFramesCsv) + " but no " + kManifestFile +
+                       " (an unfinished or damaged dataset)");
+    }
+    auto files = SortedImages(p, "");
+    if (files.empty()) throw InputError(path + ": holds no images (png, tif, tiff, bmp, pgm) and no manifest.yaml");
+    return std::make_unique<ImageListSource>(std::move(files), path, options);
+  }
+  if (p.filename() == kManifestFile) {
+    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+    return std::make_unique<DatasetSource>(dir, path, options);
+  }
+  if (IsImageFileName(last)) return std::make_unique<ImageListSource>(std::vector<fs::path>{p}, path, options);
+  return std::make_unique<VideoSource>(path, options);
+}
+
+std::vector<FrameRecord> ReadAll(FrameSource& source) {
+  std::vector<FrameRecord> all;
+  if (source.info().frames > 0) all.reserve(static_cast<std::size_t>(source.info().frames));
+  FrameRecord rec;
+  while (source.Next(rec)) all.push_back(std::move(rec));
+  return all;
+}
+
+}  // namespace beamguide::data
