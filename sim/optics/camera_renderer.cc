@@ -1,0 +1,385 @@
+#include "sim/optics/camera_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/optics/fast_gauss.h"
+
+namespace beamguide::sim {
+
+namespace {
+
+constexpr double kPlanck = 6.62607015e-34;   // J s
+constexpr double kLight = 299792458.0;       // m/s
+constexpr int kTableBits = 16;
+constexpr int kMaxSubsteps = 256;
+
+double ExactCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+
+}  // namespace
+
+void CameraRenderer::Params::Validate() const {
+  camera.Validate();
+  const std::string k = "camera_renderer.";
+  RequirePositive(frame_period_s, k + "frame_period_s");
+  RequirePositive(exposure_s, k + "exposure_s");
+  if (exposure_s > frame_period_s) {
+    throw ConfigError(k + "exposure_s (" + std::to_string(exposure_s) + ") must not exceed frame_period_s (" +
+                      std::to_string(frame_period_s) + ")");
+  }
+  RequireNonNegative(readout_latency_s, k + "readout_latency_s");
+  RequirePositive(beam_diameter_m, k + "beam_diameter_m");
+  RequireNonNegative(beam_power_w, k + "beam_power_w");
+  RequirePositive(wavelength_m, k + "wavelength_m");
+  RequireInRange(collection_efficiency, 0.0, 1.0, k + "collection_efficiency");
+  RequireInRange(quantum_efficiency, 0.0, 1.0, k + "quantum_efficiency");
+  RequireNonNegative(ambient_e_per_px_per_s, k + "ambient_e_per_px_per_s");
+  RequireNonNegative(dark_current_e_per_s, k + "dark_current_e_per_s");
+  RequireNonNegative(read_noise_e, k + "read_noise_e");
+  RequirePositive(gain_e_per_adu, k + "gain_e_per_adu");
+  RequireNonNegative(black_level_adu, k + "black_level_adu");
+  if (bit_depth < 1 || bit_depth > 16) {
+    throw ConfigError(k + "bit_depth must be in [1, 16] (got " + std::to_string(bit_depth) + ")");
+  }
+  if (!(black_level_adu < (1 << bit_depth) - 1)) {
+    throw ConfigError(k + "black_level_adu must be below full scale 2^bit_depth - 1");
+  }
+  RequirePositive(full_well_e, k + "full_well_e");
+  RequireInRange(hot_pixel_fraction, 0.0, 1.0, k + "hot_pixel_fraction");
+  RequireNonNegative(hot_pixel_dark_e_per_s, k + "hot_pixel_dark_e_per_s");
+  RequireNonNegative(reflection_relative_intensity, k + "reflection_relative_intensity");
+  RequireFinite(reflection_offset_m[0], k + "reflection_offset_m[0]");
+  RequireFinite(reflection_offset_m[1], k + "reflection_offset_m[1]");
+  RequirePositive(reflection_diameter_scale, k + "reflection_diameter_scale");
+  RequireInRange(window_sigmas, 3.0, 20.0, k + "window_sigmas");
+  RequireInRange(motion_step_sigmas, 0.01, 10.0, k + "motion_step_sigmas");
+  RequireNonNegative(exact_noise_threshold_e, k + "exact_noise_threshold_e");
+}
+
+CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
+    : params_(params), model_((params.Validate(), params.camera)) {
+  const Params& p = params_;
+  sigma_m_ = p.beam_diameter_m / 4.0;
+  const double photons_per_s = p.beam_power_w * p.wavelength_m / (kPlanck * kLight);
+  signal_e_ = photons_per_s * p.collection_efficiency * p.quantum_efficiency * p.exposure_s;
+  background_e_ = (p.ambient_e_per_px_per_s + p.dark_current_e_per_s) * p.exposure_s;
+  hot_e_ = (p.ambient_e_per_px_per_s + p.hot_pixel_dark_e_per_s) * p.exposure_s;
+  adc_max_ = static_cast<double>((1 << p.bit_depth) - 1);
+
+  // hot pixels: a fixed pattern, distinct positions
+  const int n_px = p.camera.width_px * p.camera.height_px;
+  const int n_hot = static_cast<int>(std::lround(p.hot_pixel_fraction * n_px));
+  std::vector<char> taken(n_px, 0);
+  while (static_cast<int>(hot_pixels_.size()) < n_hot) {
+    const int i = static_cast<int>(fixed_pattern.Uniform() * n_px);
+    if (i < n_px && !taken[i]) {
+      taken[i] = 1;
+      hot_pixels_.push_back(i);
+    }
+  }
+  std::sort(hot_pixels_.begin(), hot_pixels_.end());
+
+  // exact ADU distribution of a background pixel: Poisson charge (clipped at
+  // full well), Gaussian read noise, gain, black level, rounding, clipping
+  const int n_adu = (1 << p.bit_depth);
+  std::vector<double> pmf(n_adu, 0.0);
+  auto add_charge = [&](double n_e, double weight) {
+    n_e = std::min(n_e, p.full_well_e);
+    const double centre = n_e / p.gain_e_per_adu + p.black_level_adu;
+    if (p.read_noise_e <= 0.0) {
+      pmf[static_cast<int>(std::clamp(std::floor(centre + 0.5), 0.0, adc_max_))] += weight;
+      return;
+    }
+    const double spread = 12.0 * p.read_noise_e / p.gain_e_per_adu + 2.0;
+    const int k_lo = static_cast<int>(std::clamp(std::floor(centre - spread), 0.0, adc_max_));
+    const int k_hi = static_cast<int>(std::clamp(std::ceil(centre + spread), 0.0, adc_max_));
+    for (int k = k_lo; k <= k_hi; ++k) {
+      const double lo = k == 0 ? -1e300 : ((k - 0.5 - p.black_level_adu) * p.gain_e_per_adu - n_e) / p.read_noise_e;
+      const double hi = k == n_adu - 1 ? 1e300
+                                       : ((k + 0.5 - p.black_level_adu) * p.gain_e_per_adu - n_e) / p.read_noise_e;
+      pmf[k] += weight * (ExactCdf(hi) - ExactCdf(lo));
+    }
+  };
+  const double lam = background_e_;
+  if (p.shot_noise && lam > 0.0) {
+    const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
+    const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
+    for (int n = n_lo; n <= n_hi; ++n) {
+      add_charge(n, std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
+    }
+  } else {
+    add_charge(lam, 1.0);
+  }
+  background_table_.resize(std::size_t{1} << kTableBits);
+  double cdf = 0.0;
+  int k = 0;
+  double total = 0.0;
+  for (double w : pmf) total += w;
+  for (std::size_t j = 0; j < background_table_.size(); ++j) {
+    const double q = (j + 0.5) / background_table_.size() * total;
+    while (k < n_adu - 1 && cdf + pmf[k] < q) cdf += pmf[k++];
+    background_table_[j] = static_cast<std::uint16_t>(k);
+  }
+}
+
+DetectorGeometry CameraRenderer::geometry() const {
+  DetectorGeometry g;
+  const double m = model_.metres_per_px();
+  g.x_min_m = (-0.5 - model_.u0_px()) * m;
+  g.x_max_m = (params_.camera.width_px - 0.5 - model_.u0_px()) * m;
+  g.y_min_m = (-0.5 - model_.v0_px()) * m;
+  g.y_max_m = (params_.camera.height_px - 0.5 - model_.v0_px()) * m;
+  return g;
+}
+
+FrameTiming CameraRenderer::Timing(std::int64_t index) const {
+  FrameTiming t;
+  t.start_s = static_cast<double>(index) * params_.frame_period_s;
+  t.end_s = t.start_s + params_.exposure_s;
+  t.mid_s = t.start_s + 0.5 * params_.exposure_s;
+  t.available_s = t.end_s + params_.readout_latency_s;
+  return t;
+}
+
+int CameraRenderer::MakeSpots(const BeamHit& start, const BeamHit& end, std::array<Spot, 2>& spots,
+                              vision::SpotTruth& truth) const {
+  truth = vision::SpotTruth{};
+  if (!start.hit && !end.hit) return 0;
+  // beam switched on or off during the exposure: half the light, at the hit we have
+  const BeamHit& a = start.hit ? start : end;
+  const BeamHit& b = end.hit ? end : start;
+  const double fraction = (start.hit && end.hit) ? 1.0 : 0.5;
+  const double m = model_.metres_per_px();
+  const Eigen::Matrix2d cov_px =
+      0.5 * (FootprintCovariance(a, sigma_m_) + FootprintCovariance(b, sigma_m_)) / (m * m);
+  Spot& s = spots[0];
+  s.u0 = model_.u0_px() + a.x_D_m / m;
+  s.v0 = model_.v0_px() + a.y_D_m / m;
+  s.u1 = model_.u0_px() + b.x_D_m / m;
+  s.v1 = model_.v0_px() + b.y_D_m / m;
+  s.cuu = cov_px(0, 0);
+  s.cuv = cov_px(0, 1);
+  s.cvv = cov_px(1, 1);
+  s.signal_e = signal_e_ * fraction;
+
+  truth.beam_on = true;
+  truth.x_m = 0.5 * (a.x_D_m + b.x_D_m);
+  truth.y_m = 0.5 * (a.y_D_m + b.y_D_m);
+  model_.DetectorToPixel(truth.x_m, truth.y_m, truth.u_px, truth.v_px);
+  truth.on_active_area = geometry().Contains(truth.x_m, truth.y_m);
+  truth.signal_e = s.signal_e;
+  truth.sigma_u_px = std::sqrt(s.cuu);
+  truth.sigma_v_px = std::sqrt(s.cvv);
+  truth.incidence_rad = 0.5 * (a.incidence_rad + b.incidence_rad);
+
+  if (params_.reflection_relative_intensity <= 0.0) return 1;
+  Spot& r = spots[1];
+  const double du = params_.reflection_offset_m[0] / m, dv = params_.reflection_offset_m[1] / m;
+  const double k2 = params_.reflection_diameter_scale * params_.reflection_diameter_scale;
+  r = s;
+  r.u0 += du;
+  r.u1 += du;
+  r.v0 += dv;
+  r.v1 += dv;
+  r.cuu *= k2;
+  r.cuv *= k2;
+  r.cvv *= k2;
+  r.signal_e = s.signal_e * params_.reflection_relative_intensity;
+  return 2;
+}
+
+void CameraRenderer::PlaceWindow(const std::array<Spot, 2>& spots, int n) const {
+  const int w = params_.camera.width_px, h = params_.camera.height_px;
+  double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300;
+  for (int i = 0; i < n; ++i) {
+    const Spot& s = spots[i];
+    const double hu = params_.window_sigmas * std::sqrt(s.cuu), hv = params_.window_sigmas * std::sqrt(s.cvv);
+    u_lo = std::min(u_lo, std::min(s.u0, s.u1) - hu);
+    u_hi = std::max(u_hi, std::max(s.u0, s.u1) + hu);
+    v_lo = std::min(v_lo, std::min(s.v0, s.v1) - hv);
+    v_hi = std::max(v_hi, std::max(s.v0, s.v1) + hv);
+  }
+  // pixel i covers [i - 0.5, i + 0.5]
+  auto to_px = [](double x, int lim) { return static_cast<int>(std::clamp(std::floor(x + 0.5), 0.0, double(lim))); };
+  wu0_ = to_px(u_lo, w);
+  wu1_ = to_px(u_hi + 1.0, w);
+  wv0_ = to_px(v_lo, h);
+  wv1_ = to_px(v_hi + 1.0, h);
+  const std::size_t size = static_cast<std::size_t>(std::max(0, wu1_ - wu0_)) * std::max(0, wv1_ - wv0_);
+  if (window_.size() < size) window_.resize(size);
+  std::fill(window_.begin(), window_.begin() + size, 0.0);
+}
+
+void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
+  const int ww = wu1_ - wu0_, wh = wv1_ - wv0_;
+  if (ww <= 0 || wh <= 0 || s.signal_e <= 0.0) return;
+  const double su = std::sqrt(s.cuu), sv = std::sqrt(s.cvv);
+  const double travel = std::hypot(s.u1 - s.u0, s.v1 - s.v0);
+  const int k_steps = std::clamp(static_cast<int>(std::ceil(travel / (params_.motion_step_sigmas * std::min(su, sv)))),
+                                 1, kMaxSubsteps);
+  substeps = std::max(substeps, k_steps);
+  const double rho = s.cuv / (su * sv);
+  const bool separable = std::fabs(rho) < 1e-6;
+  // conditional normal of v given u (exact for a tilted ellipse)
+  const double slope = s.cuv / s.cuu;
+  const double sc = separable ? sv : std::sqrt(std::max(s.cvv - s.cuv * slope, 1e-12 * s.cvv));
+  col_w_.resize(ww + 1);
+  col_mean_.resize(ww + 1);
+  row_edge_.resize(wh + 1);
+  const double e = s.signal_e / k_steps;
+  for (int k = 0; k < k_steps; ++k) {
+    const double f = (k + 0.5) / k_steps;
+    const double mu = s.u0 + f * (s.u1 - s.u0), mv = s.v0 + f * (s.v1 - s.v0);
+    // this sub-step's own range inside the window
+    const int i0 = std::max(wu0_, static_cast<int>(std::floor(mu - params_.window_sigmas * su + 0.5)));
+    const int i1 = std::min(wu1_, static_cast<int>(std::floor(mu + params_.window_sigmas * su + 0.5)) + 1);
+    const int j0 = std::max(wv0_, static_cast<int>(std::floor(mv - params_.window_sigmas * sv + 0.5)));
+    const int j1 = std::min(wv1_, static_cast<int>(std::floor(mv + params_.window_sigmas * sv + 0.5)) + 1);
+    if (i0 >= i1 || j0 >= j1) continue;
+    // columns: probability of each pixel column, and the mean u inside it
+    double prev = NormalCdf((i0 - 0.5 - mu) / su);
+    double prev_pdf = NormalPdf((i0 - 0.5 - mu) / su);
+    for (int i = i0; i < i1; ++i) {
+      const double z = (i + 0.5 - mu) / su;
+      const double c = NormalCdf(z), d = NormalPdf(z);
+      const double mass = c - prev;
+      col_w_[i - wu0_] = mass;
+      col_mean_[i - wu0_] = mass > 1e-7 ? mu + su * (prev_pdf - d) / mass : double(i);
+      prev = c;
+      prev_pdf = d;
+    }
+    if (separable) {
+      double rp = NormalCdf((j0 - 0.5 - mv) / sv);
+      for (int j = j0; j < j1; ++j) {
+        const double c = NormalCdf((j + 0.5 - mv) / sv);
+        row_edge_[j - wv0_] = c - rp;
+        rp = c;
+      }
+      for (int j = j0; j < j1; ++j) {
+        const double rj = e * row_edge_[j - wv0_];
+        if (rj == 0.0) continue;
+        double* row = &window_[static_cast<std::size_t>(j - wv0_) * ww];
+        for (int i = i0; i < i1; ++i) row[i - wu0_] += rj * col_w_[i - wu0_];
+      }
+    } else {
+      for (int i = i0; i < i1; ++i) {
+        const double wi = e * col_w_[i - wu0_];
+        if (wi < 1e-300) continue;
+        const double m = mv + slope * (col_mean_[i - wu0_] - mu);
+        double rp = NormalCdf((j0 - 0.5 - m) / sc);
+        for (int j = j0; j < j1; ++j) {
+          const double c = NormalCdf((j + 0.5 - m) / sc);
+          window_[static_cast<std::size_t>(j - wv0_) * ww + (i - wu0_)] += wi * (c - rp);
+          rp = c;
+        }
+      }
+    }
+  }
+}
+
+std::uint16_t CameraRenderer::DrawPixel(double mean_e, Rng& rng, bool& saturated) const {
+  double n = mean_e;
+  if (params_.shot_noise) {
+    n = mean_e < 30.0 ? static_cast<double>(rng.Poisson(mean_e)) : mean_e + std::sqrt(mean_e) * rng.Normal();
+  }
+  n = std::max(n, 0.0);
+  saturated = n >= params_.full_well_e;
+  n = std::min(n, params_.full_well_e);
+  const double x = params_.read_noise_e > 0.0 ? n + params_.read_noise_e * rng.Normal() : n;
+  const double adu = std::floor(x / params_.gain_e_per_adu + params_.black_level_adu + 0.5);
+  if (adu >= adc_max_) saturated = true;
+  return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
+}
+
+cv::Mat CameraRenderer::ExpectedSignal(const BeamHit& start, const BeamHit& end) const {
+  cv::Mat out(params_.camera.height_px, params_.camera.width_px, CV_64FC1, cv::Scalar(0.0));
+  std::array<Spot, 2> spots;
+  vision::SpotTruth truth;
+  const int n = MakeSpots(start, end, spots, truth);
+  if (n == 0) return out;
+  PlaceWindow(spots, n);
+  int substeps = 0;
+  for (int i = 0; i < n; ++i) AccumulateSpot(spots[i], substeps);
+  const int ww = wu1_ - wu0_;
+  for (int j = wv0_; j < wv1_; ++j) {
+    for (int i = wu0_; i < wu1_; ++i) out.at<double>(j, i) = window_[static_cast<std::size_t>(j - wv0_) * ww + (i - wu0_)];
+  }
+  return out;
+}
+
+CameraRender CameraRenderer::Render(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
+                                    Rng& rng) const {
+  CameraRender out;
+  RenderInto(start, end, index, time_s, rng, out);
+  return out;
+}
+
+void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
+                                Rng& rng, CameraRender& out) const {
+  const int w = params_.camera.width_px, h = params_.camera.height_px;
+  cv::Mat& img = out.frame.image;
+  // reuse the buffer only if nobody else holds it
+  if (img.u != nullptr && img.u->refcount > 1) img.release();
+  img.create(h, w, CV_16UC1);
+  out.frame.index = index;
+  out.frame.time_s = time_s;
+  out.frame.bit_depth = params_.bit_depth;
+  out.saturated_pixels = 0;
+  out.substeps = 0;
+
+  // background everywhere: 16 random bits per pixel index the quantile table
+  std::uint16_t* px = img.ptr<std::uint16_t>(0);
+  const std::size_t n_px = static_cast<std::size_t>(w) * h;
+  const std::uint16_t* table = background_table_.data();
+  std::size_t i = 0;
+  for (; i + 4 <= n_px; i += 4) {
+    const std::uint64_t r = rng();
+    px[i] = table[r & 0xffff];
+    px[i + 1] = table[(r >> 16) & 0xffff];
+    px[i + 2] = table[(r >> 32) & 0xffff];
+    px[i + 3] = table[r >> 48];
+  }
+  for (std::uint64_t r = rng(); i < n_px; ++i, r >>= 16) px[i] = table[r & 0xffff];
+
+  // the spot window: full per-pixel model where there is signal
+  std::array<Spot, 2> spots;
+  const int n = MakeSpots(start, end, spots, out.truth);
+  int ww = 0, wh = 0;
+  if (n > 0) {
+    PlaceWindow(spots, n);
+    for (int s = 0; s < n; ++s) AccumulateSpot(spots[s], out.substeps);
+    ww = wu1_ - wu0_;
+    wh = wv1_ - wv0_;
+  }
+  std::size_t next_hot = 0;
+  auto is_hot = [&](int idx) {
+    return std::binary_search(hot_pixels_.begin(), hot_pixels_.end(), idx);
+  };
+  for (int j = 0; j < wh; ++j) {
+    const double* row = &window_[static_cast<std::size_t>(j) * ww];
+    std::uint16_t* dst = img.ptr<std::uint16_t>(wv0_ + j) + wu0_;
+    for (int ii = 0; ii < ww; ++ii) {
+      const double sig = row[ii];
+      if (sig < params_.exact_noise_threshold_e) continue;
+      const int idx = (wv0_ + j) * w + wu0_ + ii;
+      const double base = (!hot_pixels_.empty() && is_hot(idx)) ? hot_e_ : background_e_;
+      bool sat = false;
+      dst[ii] = DrawPixel(sig + base, rng, sat);
+      out.saturated_pixels += sat;
+    }
+  }
+  // hot pixels not handled in the window
+  for (; next_hot < hot_pixels_.size(); ++next_hot) {
+    const int idx = hot_pixels_[next_hot];
+    const int u = idx % w, v = idx / w;
+    if (u >= wu0_ && u < wu0_ + ww && v >= wv0_ && v < wv0_ + wh &&
+        window_[static_cast<std::size_t>(v - wv0_) * ww + (u - wu0_)] >= params_.exact_noise_threshold_e) {
+      continue;
+    }
+    bool sat = false;
+    img.ptr<std::uint16_t>(v)[u] = DrawPixel(hot_e_, rng, sat);
+    out.saturated_pixels += sat;
+  }
+}
+
+}  // namespace beamguide::sim
