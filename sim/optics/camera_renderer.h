@@ -66,7 +66,7 @@ class CameraRenderer {
     double beam_diameter_m = 1.0e-3;     // 1/e^2 diameter of the beam (transverse)
     double beam_power_w = 1.0e-3;        // power in the beam at the screen
     double wavelength_m = 632.8e-9;      // HeNe
-    double collection_efficiency = 1.0e-7;  // fraction of the beam power reaching the sensor
+    double collection_efficiency = 2.0e-7;  // fraction of the beam power reaching the sensor
                                             // (screen scatter, lens, ND filter)
     double quantum_efficiency = 0.6;
     double ambient_e_per_px_per_s = 2.0e4;  // stray and room light

@@ -1,0 +1,265 @@
+#include "sim/optics/camera_renderer.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+
+#include "common/config_reader.h"
+
+namespace beamguide::sim {
+namespace {
+
+// a hit at (x, y) on D arriving at `theta` from the normal, tilted towards azimuth `phi`
+BeamHit Hit(double x_m, double y_m, double theta = 0.0, double phi = 0.0) {
+  BeamHit h;
+  h.beam_on = h.hit = h.on_active_area = true;
+  h.x_D_m = x_m;
+  h.y_D_m = y_m;
+  h.incidence_rad = theta;
+  h.direction_D = Eigen::Vector3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), -std::cos(theta));
+  return h;
+}
+
+struct Moments {
+  double sum = 0, u = 0, v = 0, uu = 0, vv = 0, uv = 0;
+};
+Moments Measure(const cv::Mat& img) {
+  Moments m;
+  for (int r = 0; r < img.rows; ++r) {
+    for (int c = 0; c < img.cols; ++c) {
+      const double w = img.at<double>(r, c);
+      m.sum += w;
+      m.u += w * c;
+      m.v += w * r;
+    }
+  }
+  m.u /= m.sum;
+  m.v /= m.sum;
+  for (int r = 0; r < img.rows; ++r) {
+    for (int c = 0; c < img.cols; ++c) {
+      const double w = img.at<double>(r, c) / m.sum;
+      m.uu += w * (c - m.u) * (c - m.u);
+      m.vv += w * (r - m.v) * (r - m.v);
+      m.uv += w * (c - m.u) * (r - m.v);
+    }
+  }
+  return m;
+}
+
+TEST(CameraRenderer, NoiseFreeSignalSumsToThePhotoElectronsAndCentresOnTheTruth) {
+  CameraRenderer::Params p;
+  const CameraRenderer cam(p);
+  Rng rng(7);
+  struct Case { BeamHit a, b; };
+  const Case cases[] = {
+      {Hit(0.0, 0.0), Hit(0.0, 0.0)},
+      {Hit(0.123e-3, -0.377e-3), Hit(0.123e-3, -0.377e-3)},                   // sub-pixel position
+      {Hit(1.0e-3, 0.5e-3, 0.6, 0.7), Hit(1.0e-3, 0.5e-3, 0.6, 0.7)},        // tilted ellipse
+      {Hit(-1.0e-3, 0.2e-3, 0.3, 2.0), Hit(0.4e-3, 1.1e-3, 0.3, 2.0)},       // motion blur
+  };
+  for (const Case& c : cases) {
+    const cv::Mat e = cam.ExpectedSignal(c.a, c.b);
+    const Moments m = Measure(e);
+    const CameraRender r = cam.Render(c.a, c.b, 0, 0.0, rng);
+    EXPECT_NEAR(m.sum / cam.signal_e(), 1.0, 1e-6);
+    EXPECT_NEAR(r.truth.signal_e, cam.signal_e(), 1e-9 * cam.signal_e());
+    EXPECT_NEAR(m.u, r.truth.u_px, 1e-3);
+    EXPECT_NEAR(m.v, r.truth.v_px, 1e-3);
+    // truth in metres and pixels agree through the camera model
+    double u, v;
+    cam.model().DetectorToPixel(r.truth.x_m, r.truth.y_m, u, v);
+    EXPECT_NEAR(u, r.truth.u_px, 1e-12);
+  }
+}
+
+TEST(CameraRenderer, EllipseGrowsAsOneOverCosIncidence) {
+  CameraRenderer::Params p;
+  p.beam_diameter_m = 0.8e-3;
+  const CameraRenderer cam(p);
+  const double sigma_px = p.beam_diameter_m / 4.0 / cam.model().metres_per_px();
+  for (double theta : {0.0, 0.2, 0.4, 0.6, 0.8}) {
+    const cv::Mat e = cam.ExpectedSignal(Hit(0.0, 0.0, theta), Hit(0.0, 0.0, theta));
+    const Moments m = Measure(e);
+    // pixel integration adds the box variance 1/12
+    EXPECT_NEAR(std::sqrt(m.uu - 1.0 / 12.0) / sigma_px, 1.0 / std::cos(theta), 1e-3) << theta;
+    EXPECT_NEAR(std::sqrt(m.vv - 1.0 / 12.0) / sigma_px, 1.0, 1e-3) << theta;
+  }
+  // in the plane of incidence whatever its azimuth: the tilted ellipse's covariance
+  const double theta = 0.7, phi = 0.9;
+  const Moments m = Measure(cam.ExpectedSignal(Hit(0, 0, theta, phi), Hit(0, 0, theta, phi)));
+  const double t2 = std::pow(std::tan(theta), 2);
+  EXPECT_NEAR(m.uv / (sigma_px * sigma_px), t2 * std::cos(phi) * std::sin(phi), 2e-3);
+  EXPECT_NEAR((m.uu - 1.0 / 12) / (sigma_px * sigma_px), 1 + t2 * std::pow(std::cos(phi), 2), 2e-3);
+}
+
+TEST(CameraRenderer, MotionBlurSpreadsAlongTheMotion) {
+  CameraRenderer::Params p;
+  const CameraRenderer cam(p);
+  const double mpp = cam.model().metres_per_px();
+  const Moments still = Measure(cam.ExpectedSignal(Hit(0, 0), Hit(0, 0)));
+  const Moments moving = Measure(cam.ExpectedSignal(Hit(-1e-3, 0), Hit(1e-3, 0)));
+  const double travel_px = 2e-3 / mpp;
+  // a uniform motion adds travel^2 / 12 (up to the sub-exposure discretisation)
+  EXPECT_NEAR(moving.uu - still.uu, travel_px * travel_px / 12.0, 0.01 * travel_px * travel_px / 12.0);
+  EXPECT_NEAR(moving.vv, still.vv, 1e-6);
+  EXPECT_NEAR(moving.u, still.u, 1e-6);
+}
+
+TEST(CameraRenderer, NoiseMatchesShotReadAndBackgroundModel) {
+  // statistical test, fixed seed. For every pixel of the spot window and a
+  // set of background pixels, the sample mean and variance over N frames are
+  // compared with the model: mean_adu = lambda / g + black,
+  // var_adu = (lambda + read^2) / g^2 + 1/12 (rounding), lambda = signal +
+  // ambient + dark. Tolerances: the RMS of the mean z-scores within [0.8, 1.2],
+  // every |z| < 5, and the variance ratios average to 1 within 3 % (each
+  // ratio's standard error is sqrt(2 / N) = 4.5 %).
+  CameraRenderer::Params p;
+  p.hot_pixel_fraction = 0.0;
+  p.beam_power_w = 0.5e-3;  // peak well below full well
+  const CameraRenderer cam(p);
+  Rng rng(2026);
+  const BeamHit h = Hit(0.21e-3, -0.13e-3);
+  const cv::Mat expected = cam.ExpectedSignal(h, h);
+  const int n_frames = 1000;
+  const int w = p.camera.width_px, hgt = p.camera.height_px;
+  std::vector<double> s1(w * hgt, 0.0), s2(w * hgt, 0.0);
+  CameraRender r;
+  for (int f = 0; f < n_frames; ++f) {
+    cam.RenderInto(h, h, f, 0.0, rng, r);
+    for (int i = 0; i < w * hgt; ++i) {
+      const double x = r.frame.image.ptr<std::uint16_t>(0)[i];
+      s1[i] += x;
+      s2[i] += x * x;
+    }
+  }
+  double z2 = 0.0, zmax = 0.0, ratio_sum = 0.0, peak_signal = 0.0;
+  int n = 0;
+  const double g = p.gain_e_per_adu;
+  for (int i = 0; i < w * hgt; ++i) {
+    const double sig = expected.ptr<double>(0)[i];
+    if (sig < 1.0 && i % 97 != 0) continue;  // all spot pixels, and a sample of background ones
+    peak_signal = std::max(peak_signal, sig);
+    const double lam = sig + cam.background_e();
+    const double mean_model = lam / g + p.black_level_adu;
+    const double var_model = (lam + p.read_noise_e * p.read_noise_e) / (g * g) + 1.0 / 12.0;
+    const double mean = s1[i] / n_frames;
+    const double var = (s2[i] - n_frames * mean * mean) / (n_frames - 1);
+    const double z = (mean - mean_model) / std::sqrt(var_model / n_frames);
+    z2 += z * z;
+    zmax = std::max(zmax, std::fabs(z));
+    ratio_sum += var / var_model;
+    ++n;
+  }
+  const double z_rms = std::sqrt(z2 / n), ratio = ratio_sum / n;
+  std::printf("noise test: %d pixels (peak %.0f e-), %d frames: mean z rms %.3f, max |z| %.2f, var ratio %.4f\n",
+              n, peak_signal, n_frames, z_rms, zmax, ratio);
+  EXPECT_GT(n, 300);
+  EXPECT_GT(z_rms, 0.8);
+  EXPECT_LT(z_rms, 1.2);
+  EXPECT_LT(zmax, 5.0);
+  EXPECT_NEAR(ratio, 1.0, 0.03);
+}
+
+TEST(CameraRenderer, SaturationClipsAtFullWell) {
+  CameraRenderer::Params p;
+  p.beam_power_w = 0.1;  // far beyond full well
+  p.read_noise_e = 0.0;
+  p.gain_e_per_adu = 4.0;  // full well 10000 e- -> 2500 + 64 ADU, inside the 12-bit range
+  Rng rng(3);
+  {
+    const CameraRenderer cam(p);
+    const CameraRender r = cam.Render(Hit(0, 0), Hit(0, 0), 0, 0.0, rng);
+    double mx = 0;
+    cv::minMaxLoc(r.frame.image, nullptr, &mx);
+    EXPECT_EQ(mx, std::floor(p.full_well_e / p.gain_e_per_adu + p.black_level_adu + 0.5));
+    EXPECT_GT(r.saturated_pixels, 10);
+  }
+  p.gain_e_per_adu = 2.0;  // full well beyond full scale: the ADC clips
+  const CameraRenderer cam(p);
+  const CameraRender r = cam.Render(Hit(0, 0), Hit(0, 0), 0, 0.0, rng);
+  double mx = 0;
+  cv::minMaxLoc(r.frame.image, nullptr, &mx);
+  EXPECT_EQ(mx, 4095.0);
+  EXPECT_GT(r.saturated_pixels, 10);
+}
+
+TEST(CameraRenderer, BeamOffGivesBackgroundOnlyAndHotPixelsStandOut) {
+  CameraRenderer::Params p;
+  p.hot_pixel_fraction = 5e-4;  // 8 hot pixels
+  const CameraRenderer cam(p);
+  ASSERT_EQ(cam.hot_pixels().size(), 8u);
+  Rng rng(11);
+  BeamHit off;
+  const CameraRender r = cam.Render(off, off, 5, 0.01, rng);
+  EXPECT_FALSE(r.truth.beam_on);
+  EXPECT_EQ(r.frame.index, 5);
+  EXPECT_EQ(r.frame.bit_depth, 12);
+  cv::Mat mask = cv::Mat::ones(r.frame.image.size(), CV_8U);
+  for (int i : cam.hot_pixels()) {
+    EXPECT_GT(r.frame.image.ptr<std::uint16_t>(0)[i], 300);  // ~1000 e- / 2.4
+    mask.ptr<std::uint8_t>(0)[i] = 0;
+  }
+  double mx = 0;
+  cv::minMaxLoc(r.frame.image, nullptr, &mx, nullptr, nullptr, mask);
+  // 16384 background pixels stay within 6.5 sigma of the background level
+  const double sd_adu = std::sqrt(cam.background_e() + p.read_noise_e * p.read_noise_e) / p.gain_e_per_adu;
+  EXPECT_LT(mx, p.black_level_adu + cam.background_e() / p.gain_e_per_adu + 6.5 * sd_adu);
+}
+
+TEST(CameraRenderer, ReflectionAddsADimmerSecondSpot) {
+  CameraRenderer::Params p;
+  p.reflection_relative_intensity = 0.05;
+  const CameraRenderer cam(p);
+  const cv::Mat e = cam.ExpectedSignal(Hit(0, 0), Hit(0, 0));
+  EXPECT_NEAR(cv::sum(e)[0] / cam.signal_e(), 1.05, 1e-6);
+  const double du = p.reflection_offset_m[0] / cam.model().metres_per_px();
+  const int u0 = static_cast<int>(std::lround(cam.model().u0_px() + du));
+  const int v0 = static_cast<int>(std::lround(cam.model().v0_px()));
+  // a separate local maximum: a dip between the two spots
+  EXPECT_GT(e.at<double>(v0, u0), 2.0 * e.at<double>(v0, u0 - 6));
+  EXPECT_GT(e.at<double>(v0, u0), e.at<double>(v0, u0 + 1));
+}
+
+TEST(CameraRenderer, SameSeedSameBytes) {
+  const CameraRenderer cam(CameraRenderer::Params{});
+  Rng a(99), b(99);
+  const CameraRender ra = cam.Render(Hit(1e-4, 2e-4), Hit(2e-4, 2e-4), 0, 0, a);
+  const CameraRender rb = cam.Render(Hit(1e-4, 2e-4), Hit(2e-4, 2e-4), 0, 0, b);
+  EXPECT_EQ(cv::norm(ra.frame.image, rb.frame.image, cv::NORM_INF), 0.0);
+}
+
+TEST(CameraRenderer, RenderIntoDoesNotOverwriteAFrameSomeoneHolds) {
+  const CameraRenderer cam(CameraRenderer::Params{});
+  Rng rng(1);
+  CameraRender r;
+  cam.RenderInto(Hit(0, 0), Hit(0, 0), 0, 0, rng, r);
+  const cv::Mat kept = r.frame.image;  // shared
+  const cv::Mat copy = kept.clone();
+  cam.RenderInto(Hit(1e-3, 0), Hit(1e-3, 0), 1, 0, rng, r);
+  EXPECT_EQ(cv::norm(kept, copy, cv::NORM_INF), 0.0);
+}
+
+TEST(CameraRenderer, BadConfigurationNamesTheKey) {
+  auto expect = [](const char* yaml, const char* key) {
+    CameraRenderer::Params p;
+    try {
+      LoadParams(YAML::Load(yaml), "scn.yaml: camera_renderer", p);
+      ADD_FAILURE() << yaml;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect("camera: {width_px: 0}", "width_px");
+  expect("exposure_s: -1e-3", "exposure_s");
+  expect("exposure_s: 2e-3", "exposure_s");
+  expect("bit_depth: 20", "bit_depth");
+  expect("gain_e_per_adu: 0", "gain_e_per_adu");
+  expect("quantum_efficiency: 1.5", "quantum_efficiency");
+  expect("exposure: 1e-3", "exposure");
+}
+
+}  // namespace
+}  // namespace beamguide::sim
