@@ -27,6 +27,9 @@ struct SpotMeasurement {
   double snr = 0.0;          // signal-to-noise ratio of the detection
   double x_m = 0.0;          // offset on the detector plane, metres (camera model)
   double y_m = 0.0;
+  double cov_xx_m2 = 0.0;    // covariance of (x_m, y_m), metres^2 (PSD / quad cell too)
+  double cov_xy_m2 = 0.0;
+  double cov_yy_m2 = 0.0;
 
   bool found() const { return status == SpotStatus::kFound; }
 };
