@@ -12,6 +12,7 @@ namespace {
 constexpr double kPlanck = 6.62607015e-34;   // J s
 constexpr double kLight = 299792458.0;       // m/s
 constexpr int kTableBits = 16;
+constexpr int kElectronTableBits = 12;  // 16 KB: stays in L1 (interpolated between entries)
 constexpr int kMaxSubsteps = 256;
 
 double ExactCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
@@ -120,6 +121,50 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
     while (k < n_adu - 1 && cdf + pmf[k] < q) cdf += pmf[k++];
     background_table_[j] = static_cast<std::uint16_t>(k);
   }
+
+  // the same background in electrons before quantisation: quantiles of
+  // X = Poisson(lam) + N(0, read^2), by inverting its CDF on a fine grid
+  background_e_table_.resize((std::size_t{1} << kElectronTableBits) + 1);
+  const double sr = p.read_noise_e;
+  std::vector<double> n_val, n_w;
+  if (p.shot_noise && lam > 0.0) {
+    const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
+    const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
+    for (int n = n_lo; n <= n_hi; ++n) {
+      n_val.push_back(n);
+      n_w.push_back(std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
+    }
+  } else {
+    n_val.push_back(lam);
+    n_w.push_back(1.0);
+  }
+  double w_total = 0.0;
+  for (double w : n_w) w_total += w;
+  auto cdf_e = [&](double x) {
+    double c = 0.0;
+    for (std::size_t i = 0; i < n_val.size(); ++i) {
+      c += n_w[i] * (sr > 0.0 ? ExactCdf((x - n_val[i]) / sr) : (x >= n_val[i] ? 1.0 : 0.0));
+    }
+    return c / w_total;
+  };
+  const double x_lo = n_val.front() - 7.0 * sr - 1.0, x_hi = n_val.back() + 7.0 * sr + 1.0;
+  const double step = sr > 0.0 ? std::min(0.05, 0.05 * sr) : 1.0;
+  double x = x_lo, c_prev = cdf_e(x_lo);
+  // entry j is the quantile at (j + 0.5) / (N + 1): draws interpolate between entries
+  std::size_t j = 0;
+  const double n_q = static_cast<double>(background_e_table_.size());
+  while (j < background_e_table_.size() && x < x_hi) {
+    const double x_next = x + step, c_next = cdf_e(x_next);
+    while (j < background_e_table_.size() && (j + 0.5) / n_q <= c_next) {
+      const double q = (j + 0.5) / n_q;
+      // linear inside the grid cell (a step for a pure Poisson)
+      const double f = (sr > 0.0 && c_next > c_prev) ? (q - c_prev) / (c_next - c_prev) : 1.0;
+      background_e_table_[j++] = static_cast<float>(x + std::clamp(f, 0.0, 1.0) * step);
+    }
+    x = x_next;
+    c_prev = c_next;
+  }
+  for (; j < background_e_table_.size(); ++j) background_e_table_[j] = static_cast<float>(x_hi);
 }
 
 DetectorGeometry CameraRenderer::geometry() const {
@@ -315,7 +360,9 @@ CameraRender CameraRenderer::Render(const BeamHit& start, const BeamHit& end, st
 }
 
 void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
-                                Rng& rng, CameraRender& out) const {
+                                Rng& caller_rng, CameraRender& out) const {
+  // a local copy keeps the generator's state in registers (written back at the end)
+  Rng rng = caller_rng;
   const int w = params_.camera.width_px, h = params_.camera.height_px;
   cv::Mat& img = out.frame.image;
   // reuse the buffer only if nobody else holds it
@@ -352,6 +399,7 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
     wh = wv1_ - wv0_;
   }
   std::size_t next_hot = 0;
+  const double inv_gain = 1.0 / params_.gain_e_per_adu;
   auto is_hot = [&](int idx) {
     return std::binary_search(hot_pixels_.begin(), hot_pixels_.end(), idx);
   };
@@ -362,9 +410,20 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
       const double sig = row[ii];
       if (sig < params_.exact_noise_threshold_e) continue;
       const int idx = (wv0_ + j) * w + wu0_ + ii;
-      const double base = (!hot_pixels_.empty() && is_hot(idx)) ? hot_e_ : background_e_;
+      const bool hot = !hot_pixels_.empty() && is_hot(idx);
+      if (sig < 30.0 && !hot) {
+        // faint: background (table, electrons) plus the signal's own Poisson draw
+        const std::uint64_t r = rng();
+        const std::size_t q = r >> (64 - kElectronTableBits);
+        const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
+        const double bg = background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
+        const double x = bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(sig)) : sig);
+        const double adu = std::floor(x * inv_gain + params_.black_level_adu + 0.5);
+        dst[ii] = static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
+        continue;
+      }
       bool sat = false;
-      dst[ii] = DrawPixel(sig + base, rng, sat);
+      dst[ii] = DrawPixel(sig + (hot ? hot_e_ : background_e_), rng, sat);
       out.saturated_pixels += sat;
     }
   }
@@ -380,6 +439,7 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
     img.ptr<std::uint16_t>(v)[u] = DrawPixel(hot_e_, rng, sat);
     out.saturated_pixels += sat;
   }
+  caller_rng = rng;
 }
 
 }  // namespace beamguide::sim

@@ -22,7 +22,11 @@
 //  - cheap background: pixels without signal take their ADU value from a
 //    table of the exact background ADU distribution (Poisson (x) normal,
 //    then quantised) drawn with 16 random bits each; pixels with signal go
-//    through the full per-pixel model.
+//    through the per-pixel model: below 30 e- of signal, a background
+//    draw in electrons (quantile table of Poisson (x) read noise) plus an
+//    exact Poisson draw of the signal; above, Poisson(signal + background) by
+//    its normal approximation (mean and variance exact), full-well clipping,
+//    then read noise.
 //
 // Ground truth (vision::SpotTruth) is the spot centre at mid-exposure (for a
 // linear motion this is also the blurred spot's centroid), total signal
@@ -84,7 +88,7 @@ class CameraRenderer {
     double reflection_diameter_scale = 1.5;      // its size relative to the main spot
     double window_sigmas = 6.0;          // half-width of the rendered window, in spot sigmas
     double motion_step_sigmas = 0.3;     // max spot travel between blur sub-exposures
-    double exact_noise_threshold_e = 1e-3;  // pixels with less signal use the background table
+    double exact_noise_threshold_e = 0.05;  // pixels with less signal use the background table
 
     template <class V>
     void VisitFields(V& v) {
@@ -168,6 +172,7 @@ class CameraRenderer {
   double adc_max_;
   std::vector<int> hot_pixels_;
   std::vector<std::uint16_t> background_table_;
+  std::vector<float> background_e_table_;  // 2^12 + 1 quantiles of Poisson(background) + read noise, e-
   // per-frame scratch (the renderer is not thread-safe; one per thread)
   mutable std::vector<double> window_;
   mutable std::vector<double> col_w_, col_mean_, row_edge_;

@@ -6,8 +6,46 @@
 
 namespace beamguide::sim {
 
-double NormalCdf(double z);  // Phi(z)
-double NormalPdf(double z);  // phi(z)
+namespace detail {
+constexpr double kGaussLo = -9.0;
+constexpr double kGaussHi = 9.0;
+constexpr double kGaussScale = 64.0;  // knots per unit of z
+constexpr int kGaussKnots = static_cast<int>((kGaussHi - kGaussLo) * kGaussScale) + 1;
+struct GaussTables {
+  GaussTables();
+  double cdf[kGaussKnots + 1];
+  double pdf[kGaussKnots + 1];
+};
+extern const GaussTables kGaussTables;
+
+// cubic Hermite between two knots with values f and slopes d (per unit z)
+inline double Hermite(double f0, double f1, double d0, double d1, double s) {
+  constexpr double h = 1.0 / kGaussScale;
+  const double s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * f0 + (s3 - 2 * s2 + s) * h * d0 + (-2 * s3 + 3 * s2) * f1 + (s3 - s2) * h * d1;
+}
+}  // namespace detail
+
+// Phi(z)
+inline double NormalCdf(double z) {
+  using namespace detail;
+  if (!(z > kGaussLo)) return 0.0;
+  if (z >= kGaussHi) return 1.0;
+  const double x = (z - kGaussLo) * kGaussScale;
+  const int i = static_cast<int>(x);
+  return Hermite(kGaussTables.cdf[i], kGaussTables.cdf[i + 1], kGaussTables.pdf[i], kGaussTables.pdf[i + 1], x - i);
+}
+
+// phi(z)
+inline double NormalPdf(double z) {
+  using namespace detail;
+  if (!(z > kGaussLo) || z >= kGaussHi) return 0.0;
+  const double x = (z - kGaussLo) * kGaussScale;
+  const int i = static_cast<int>(x);
+  const double z0 = kGaussLo + i / kGaussScale, z1 = z0 + 1.0 / kGaussScale;
+  return Hermite(kGaussTables.pdf[i], kGaussTables.pdf[i + 1], -z0 * kGaussTables.pdf[i],
+                 -z1 * kGaussTables.pdf[i + 1], x - i);
+}
 
 // Probability and mean of a standard normal over [a, b] (a <= b):
 // mass = Phi(b) - Phi(a), mean = (phi(a) - phi(b)) / mass (the midpoint when mass < 1e-7).
