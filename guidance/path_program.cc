@@ -444,7 +444,7 @@ PathProgram PathProgram::FromYaml(const YAML::Node& node, const std::string& whe
       }
     });
   }
-  if (spec.interruptions) {
+  if (spec.interruptions && !spec.interruptions.IsNull()) {
     if (!spec.interruptions.IsSequence()) throw ConfigError(pre + "interruptions must be a list");
     for (std::size_t i = 0; i < spec.interruptions.size(); ++i) {
       const std::string key = "interruptions[" + std::to_string(i) + "]";

@@ -131,6 +131,14 @@ interruptions:
   CheckLimits(prog, 0.5, 2.0);
 }
 
+TEST(PathProgram, LoadsFromYamlWithoutInterruptions) {
+  const PathProgram prog = PathProgram::FromYaml(
+      YAML::Load("start_m: [0.6, 0.3]\nsegments: [{type: line, to_m: [0.7, 0.3], speed_m_per_s: 0.1}]"), "t.yaml");
+  EXPECT_TRUE(prog.interruptions().empty());
+  EXPECT_NEAR(prog.duration_s(), 1.0, 1e-12);
+  EXPECT_TRUE(prog.Sample(0.5).beam_on);
+}
+
 void ExpectConfigError(const std::string& yaml, const std::string& key) {
   try {
     PathProgram::FromYaml(YAML::Load(yaml), "bad.yaml");
