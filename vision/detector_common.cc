@@ -20,14 +20,21 @@ void DetectionParams::ValidateDetection(const std::string& prefix) const {
   }
   RequirePositive(detect_sigmas, prefix + "detect_sigmas");
   RequireNonNegative(min_snr, prefix + "min_snr");
-  RequireNonNegative(min_sigma_px, prefix + "min_sigma_px");
+  RequireInRange(max_peak_fraction, 0.0, 1.0, prefix + "max_peak_fraction");
   RequireInRange(ambiguous_ratio, 0.0, 1.0, prefix + "ambiguous_ratio");
+  if (search_row_stride < 1 || search_row_stride > 4) {
+    throw ConfigError(prefix + "search_row_stride must be in [1, 4] (got " + std::to_string(search_row_stride) + ")");
+  }
 }
 
 namespace detail {
 
 void CheckFrame(const ImageFrame& frame, const char* detector) {
   const cv::Mat& m = frame.image;
+  if (!m.empty() && m.channels() == 1 && (m.depth() == CV_8U || m.depth() == CV_16U) && m.dims == 2 &&
+      m.cols >= 3 && m.rows >= 3) {
+    return;
+  }
   const std::string who = std::string(detector) + ": frame " + std::to_string(frame.index);
   if (m.empty()) throw InputError(who + ": empty image");
   if (m.channels() != 1) {
@@ -49,36 +56,64 @@ double SaturationLevel(const DetectionParams& params, const ImageFrame& frame) {
 
 namespace {
 
+// The search score s(x, y) = min(p(x, y), p(x+1, y), p(x, y+1)): an isolated
+// hot pixel, or a hot pair in a row or a column, scores like the background; a
+// spot of sigma >= ~0.7 px scores about its third-brightest pixel.
+// RowMax: max over x in [a, b) of s on the row p with next row q (b < width).
 template <class T>
-Peak FindPeakT(const cv::Mat& m, std::vector<double>* row_scores) {
+inline T RowMax(const T* p, const T* q, int a, int b) {
+  T best = 0;
+  for (int x = a; x < b; ++x) {
+    T m = p[x] < p[x + 1] ? p[x] : p[x + 1];
+    m = m < q[x] ? m : q[x];
+    best = best > m ? best : m;
+  }
+  return best;
+}
+
+template <class T>
+inline int RowArgMax(const T* p, const T* q, int a, int b, T value) {
+  for (int x = a; x < b; ++x) {
+    T m = p[x] < p[x + 1] ? p[x] : p[x + 1];
+    m = m < q[x] ? m : q[x];
+    if (m == value) return x;
+  }
+  return a;
+}
+
+template <class T>
+inline const T* NextRow(const cv::Mat& m, int r) {
+  return m.ptr<T>(r + 1 < m.rows ? r + 1 : r - 1);
+}
+
+template <class T>
+Peak FindPeakT(const cv::Mat& m, int stride, std::vector<double>* row_scores) {
   const int w = m.cols;
   const int h = m.rows;
-  if (row_scores) row_scores->assign(static_cast<size_t>(h), 0.0);
-  // per-row maximum of min(p[x], p[x+1]): a plain reduction the compiler vectorises
+  if (row_scores) row_scores->assign(static_cast<size_t>(h), -1.0);  // -1: row not scanned
+  // per-row maximum of min(p[x], p[x+1]) on every stride-th row: a plain
+  // reduction the compiler vectorises; a spot of sigma >= 1 px spans rows
   int best_row = 0;
   T best = 0;
-  for (int r = 0; r < h; ++r) {
-    const T* p = m.ptr<T>(r);
-    T rb = 0;
-    for (int x = 0; x + 1 < w; ++x) {
-      const T a = p[x] < p[x + 1] ? p[x] : p[x + 1];
-      rb = rb > a ? rb : a;
-    }
+  for (int r = 0; r < h; r += stride) {
+    const T rb = RowMax(m.ptr<T>(r), NextRow<T>(m, r), 0, w - 1);
     if (row_scores) (*row_scores)[static_cast<size_t>(r)] = rb;
     if (rb > best) {
       best = rb;
       best_row = r;
     }
   }
-  const T* p = m.ptr<T>(best_row);
-  int bx = 0;
-  for (int x = 0; x + 1 < w; ++x) {
-    const T a = p[x] < p[x + 1] ? p[x] : p[x + 1];
-    if (a == best) {
-      bx = p[x] >= p[x + 1] ? x : x + 1;
-      break;
+  // the skipped rows next to the best one
+  for (int r = std::max(0, best_row - stride + 1); r <= std::min(h - 1, best_row + stride - 1); ++r) {
+    if (r % stride == 0) continue;
+    const T rb = RowMax(m.ptr<T>(r), NextRow<T>(m, r), 0, w - 1);
+    if (row_scores) (*row_scores)[static_cast<size_t>(r)] = rb;
+    if (rb > best) {
+      best = rb;
+      best_row = r;
     }
   }
+  const int bx = RowArgMax(m.ptr<T>(best_row), NextRow<T>(m, best_row), 0, w - 1, best);
   // refine to the 3x3-box maximum within +-2 px (centres the window on the spot)
   Peak peak{bx, best_row, static_cast<double>(best)};
   double best_box = -1.0;
@@ -101,35 +136,48 @@ Peak FindPeakT(const cv::Mat& m, std::vector<double>* row_scores) {
 
 template <class T>
 double PairScore(const cv::Mat& m, int x, int y) {
+  if (x + 1 >= m.cols) x = m.cols - 2;
   const T* p = m.ptr<T>(y);
-  if (x + 1 >= m.cols) return p[x];
-  return std::min(p[x], p[x + 1]);
+  const T* q = NextRow<T>(m, y);
+  return std::min({p[x], p[x + 1], q[x]});
 }
 
 template <class T>
-Peak FindSeparatePeakT(const cv::Mat& m, const Peak& first, int ex, const std::vector<double>& rows) {
+Peak FindSeparatePeakT(const cv::Mat& m, const Peak& first, int ex, const std::vector<double>& rows,
+                       double min_score) {
   const int w = m.cols;
   const int h = m.rows;
   Peak second{-1, -1, -1.0};
-  auto consider = [&](int x, int y, double s) {
-    if (s > second.score_adu) second = Peak{x, y, s};
-  };
   // rows away from the first spot: their stored row maxima
+  int best_row = -1;
+  double best = -1.0;
   for (int r = 0; r < h; ++r) {
     if (std::abs(r - first.v) <= ex) continue;
-    if (rows[static_cast<size_t>(r)] > second.score_adu) {
-      const T* p = m.ptr<T>(r);
-      for (int x = 0; x + 1 < w; ++x) consider(x, r, std::min(p[x], p[x + 1]));
+    if (rows[static_cast<size_t>(r)] > best) {  // unscanned rows hold -1
+      best = rows[static_cast<size_t>(r)];
+      best_row = r;
     }
   }
-  // rows through the first spot: columns outside its square
+  if (best_row >= 0) {
+    second = Peak{RowArgMax(m.ptr<T>(best_row), NextRow<T>(m, best_row), 0, w - 1, static_cast<T>(best)),
+                  best_row, best};
+  }
+  // rows through the first spot: the two segments outside its square
+  const int left_end = std::min(w - 1, std::max(0, first.u - ex - 1));  // x + 1 < u - ex
+  const int right_begin = std::max(0, first.u + ex + 1);
   for (int r = std::max(0, first.v - ex); r <= std::min(h - 1, first.v + ex); ++r) {
     const T* p = m.ptr<T>(r);
-    for (int x = 0; x + 1 < w; ++x) {
-      if (x + 1 >= first.u - ex && x <= first.u + ex) continue;
-      consider(x, r, std::min(p[x], p[x + 1]));
+    const T* q = NextRow<T>(m, r);
+    if (left_end > 0) {
+      const T a = RowMax(p, q, 0, left_end);
+      if (a > second.score_adu) second = Peak{RowArgMax(p, q, 0, left_end, a), r, double(a)};
+    }
+    if (right_begin < w - 1) {
+      const T a = RowMax(p, q, right_begin, w - 1);
+      if (a > second.score_adu) second = Peak{RowArgMax(p, q, right_begin, w - 1, a), r, double(a)};
     }
   }
+  if (second.score_adu < min_score) return Peak{-1, -1, -1.0};
   if (second.u < 0) return second;
   // climb uphill on the pair score: a tail of the first spot leads back into its square
   int x = second.u, y = second.v;
@@ -285,6 +333,24 @@ void WindowSums(const cv::Mat& m, const DetectionParams& params, Core& c) {
   const double m2 = 0.5 * ((suu / s - du * du) + (svv / s - dv * dv)) - 1.0 / 12.0;
   c.sigma_px = m2 > 0.0 ? std::sqrt(m2) : 0.0;
   (void)suv;
+  // hot-cluster test on the 5x5 core around the peak: a cluster of hot pixels
+  // puts nearly all its excess into its 4 brightest pixels (a 2x2 cluster ~1.0,
+  // a 1.5 px spot ~0.35, a 0.7 px spot ~0.7)
+  double t = 0.0;
+  double top[4] = {-1e300, -1e300, -1e300, -1e300};
+  for (int y = std::max(c.y0, c.peak.v - 2); y <= std::min(c.y1, c.peak.v + 2); ++y) {
+    const T* p = m.ptr<T>(y);
+    for (int x = std::max(c.x0, c.peak.u - 2); x <= std::min(c.x1, c.peak.u + 2); ++x) {
+      double a = p[x] - bg;
+      t += a;
+      for (double& slot : top) {
+        if (a > slot) std::swap(a, slot);
+      }
+    }
+  }
+  double t4 = 0.0;
+  for (double v : top) t4 += v > -1e299 ? v : 0.0;
+  c.peak_fraction = t > 0.0 ? t4 / t : 1.0;
 }
 
 template <class T>
@@ -306,7 +372,7 @@ Core MeasureAtT(const ImageFrame& frame, const DetectionParams& params, const Pe
     return c;
   }
   WindowSums<T>(m, params, c);
-  if (!(c.signal_adu > 0.0) || !(c.snr >= params.min_snr) || c.sigma_px < params.min_sigma_px) {
+  if (!(c.signal_adu > 0.0) || !(c.snr >= params.min_snr) || c.peak_fraction > params.max_peak_fraction) {
     c.status = SpotStatus::kNoSpot;
     return c;
   }
@@ -318,35 +384,52 @@ Core MeasureAtT(const ImageFrame& frame, const DetectionParams& params, const Pe
   return c;
 }
 
+// Sum over the 3x3 box at (x, y) minus 9 backgrounds (the box clipped to the image).
+template <class T>
+double BoxExcess(const cv::Mat& m, int x, int y, double bg) {
+  double s = 0.0;
+  for (int yy = std::max(0, y - 1); yy <= std::min(m.rows - 1, y + 1); ++yy) {
+    const T* p = m.ptr<T>(yy);
+    for (int xx = std::max(0, x - 1); xx <= std::min(m.cols - 1, x + 1); ++xx) s += p[xx] - bg;
+  }
+  return s;
+}
+
 template <class T>
 Core MeasureCoreT(const ImageFrame& frame, const DetectionParams& params, int hw) {
   thread_local std::vector<double> rows;
-  const Peak peak = FindPeakT<T>(frame.image, &rows);
+  const Peak peak = FindPeakT<T>(frame.image, params.search_row_stride, &rows);
   Core c = MeasureAtT<T>(frame, params, peak, hw);
   if (c.status == SpotStatus::kNoSpot || c.status == SpotStatus::kOnBorder) return c;
   // ambiguity: a separate second peak nearly as strong as the first
   const double excess = peak.score_adu - c.bg.level_adu;
-  const Peak second = FindSeparatePeakT<T>(frame.image, peak, hw + 2, rows);
+  // candidates by score (loose: a single pixel's score is noisy), then decided
+  // by the 3x3 box sums, which are ~3x steadier
+  const double min2 = c.bg.level_adu + std::max(0.5 * params.ambiguous_ratio * excess,
+                                                   params.detect_sigmas * c.bg.noise_adu);
+  const Peak second = FindSeparatePeakT<T>(frame.image, peak, hw + 2, rows, min2);
   if (second.u >= 0) {
-    const double ex2 = second.score_adu - c.bg.level_adu;
-    if (ex2 > params.ambiguous_ratio * excess && ex2 >= params.detect_sigmas * c.bg.noise_adu) {
-      c.status = SpotStatus::kAmbiguous;
+    const double b1 = BoxExcess<T>(frame.image, peak.u, peak.v, c.bg.level_adu);
+    double b2 = 0.0;
+    for (int y = second.v - 2; y <= second.v + 2; ++y) {
+      for (int x = second.u - 2; x <= second.u + 2; ++x) b2 = std::max(b2, BoxExcess<T>(frame.image, x, y, c.bg.level_adu));
     }
+    if (b2 > params.ambiguous_ratio * b1) c.status = SpotStatus::kAmbiguous;
   }
   return c;
 }
 
 }  // namespace
 
-Peak FindPeak(const cv::Mat& image, std::vector<double>* row_scores) {
-  return image.depth() == CV_8U ? FindPeakT<std::uint8_t>(image, row_scores)
-                                : FindPeakT<std::uint16_t>(image, row_scores);
+Peak FindPeak(const cv::Mat& image, int row_stride, std::vector<double>* row_scores) {
+  return image.depth() == CV_8U ? FindPeakT<std::uint8_t>(image, row_stride, row_scores)
+                                : FindPeakT<std::uint16_t>(image, row_stride, row_scores);
 }
 
 Peak FindSeparatePeak(const cv::Mat& image, const Peak& first, int exclusion_half,
-                      const std::vector<double>& row_scores) {
-  return image.depth() == CV_8U ? FindSeparatePeakT<std::uint8_t>(image, first, exclusion_half, row_scores)
-                                : FindSeparatePeakT<std::uint16_t>(image, first, exclusion_half, row_scores);
+                      const std::vector<double>& row_scores, double min_score) {
+  return image.depth() == CV_8U ? FindSeparatePeakT<std::uint8_t>(image, first, exclusion_half, row_scores, min_score)
+                                : FindSeparatePeakT<std::uint16_t>(image, first, exclusion_half, row_scores, min_score);
 }
 
 Background RingBackground(const cv::Mat& image, int u, int v, int h, const DetectionParams& params,

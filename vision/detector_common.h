@@ -21,12 +21,13 @@ void CheckFrame(const ImageFrame& frame, const char* detector);
 // Full-scale level for saturation tests (params.saturation_adu, or 2^bit_depth - 1).
 double SaturationLevel(const DetectionParams& params, const ImageFrame& frame);
 
-// A peak of the score s(x, y) = min(p(x, y), p(x+1, y)): a single hot pixel
-// scores like its neighbours, a real spot like its second-brightest pixel.
+// A peak of the score s(x, y) = min(p(x, y), p(x+1, y), p(x, y+1)): a single
+// hot pixel or a hot pair scores like its neighbours, a real spot like its
+// third-brightest pixel.
 struct Peak {
   int u = -1;
   int v = -1;
-  double score_adu = 0.0;  // min of the two adjacent pixels
+  double score_adu = 0.0;  // the score at (u, v) before the 3x3 refinement
 };
 
 struct Background {
@@ -46,18 +47,22 @@ struct Core {
   double signal_adu = 0.0;               // background-subtracted window sum
   double signal_var_adu2 = 0.0;
   double snr = 0.0;
-  double sigma_px = 0.0;                 // second-moment size
+  double sigma_px = 0.0;                 // second-moment size over the window
+  double peak_fraction = 1.0;            // 4 brightest / all excess in the 5x5 core
   double cov_uu = 0.0, cov_uv = 0.0, cov_vv = 0.0;
   double max_adu = 0.0;
   bool clipped = false;                  // window or rings leave the image
 };
 
-// Peak search over the whole image (one vectorisable pass over the rows).
-Peak FindPeak(const cv::Mat& image, std::vector<double>* row_scores);
+// Peak search over the whole image (one vectorisable pass over every
+// row_stride-th row, then the rows next to the best). row_scores: per-row
+// maxima, -1 for rows not scanned.
+Peak FindPeak(const cv::Mat& image, int row_stride, std::vector<double>* row_scores);
 // Best score outside the square of half-size `exclusion_half` around `first`
-// that, climbed uphill, does not lead back into that square; score -1 if none.
+// if it reaches min_score and, climbed uphill, does not lead back into that
+// square; score -1 (u = -1) if none.
 Peak FindSeparatePeak(const cv::Mat& image, const Peak& first, int exclusion_half,
-                      const std::vector<double>& row_scores);
+                      const std::vector<double>& row_scores, double min_score);
 // Background from the rings at Chebyshev distance h+1 and h+2 around (u, v).
 Background RingBackground(const cv::Mat& image, int u, int v, int h, const DetectionParams& params,
                           bool* clipped);

@@ -11,9 +11,14 @@
 //   detect_sigmas    5.0   hot-pixel-proof peak (min of two adjacent pixels)
 //                          must exceed the background by this many noise sigmas
 //   min_snr          5.0   window signal / its noise below this -> no spot
-//   min_sigma_px     0.4   a smaller measured spot is a hot pixel -> no spot
+//   max_peak_fraction 0.85 share of the 5x5 core's excess in its 4 brightest
+//                          pixels above which the "spot" is a hot-pixel cluster
+//                          (2x2 cluster ~1.0, a 1.5 px spot ~0.35) -> no spot
 //   ambiguous_ratio  0.7   a separate second peak above this fraction of the
 //                          first -> ambiguous
+//   search_row_stride 2    the peak search scans every n-th row (then the rows
+//                          next to the best): halves the memory traffic; any
+//                          spot with sigma >= ~0.7 px spans two rows
 //
 // Loss detection order: no spot, on the border, ambiguous, saturated, found.
 #pragma once
@@ -32,8 +37,9 @@ struct DetectionParams {
   int window_half_px = 5;
   double detect_sigmas = 5.0;
   double min_snr = 5.0;
-  double min_sigma_px = 0.4;
+  double max_peak_fraction = 0.85;
   double ambiguous_ratio = 0.7;
+  int search_row_stride = 2;
 
   template <class V>
   void VisitDetection(V& v) {
@@ -44,8 +50,9 @@ struct DetectionParams {
     v("window_half_px", window_half_px);
     v("detect_sigmas", detect_sigmas);
     v("min_snr", min_snr);
-    v("min_sigma_px", min_sigma_px);
+    v("max_peak_fraction", max_peak_fraction);
     v("ambiguous_ratio", ambiguous_ratio);
+    v("search_row_stride", search_row_stride);
   }
   // Throws ConfigError naming `prefix + key`.
   void ValidateDetection(const std::string& prefix) const;

@@ -67,8 +67,9 @@ SpotMeasurement VpDot2Detector::Detect(const ImageFrame& frame) {
   }
   const vpImage<unsigned char>& I = impl_->image;
   // track; on any vpDot2 failure (or a lock elsewhere) seed a new tracker at the peak
-  // vpDot2 must agree with the common centre of gravity, or it holds something else
-  const double agree_px = std::max(1.0, core.sigma_px);
+  // vpDot2 must agree with the common centre of gravity (their difference is
+  // ~0.15 px rms on a 1.5 px spot), or it holds something else
+  const double agree_px = std::max(0.75, 0.5 * core.sigma_px);
   vpImagePoint cog;
   bool ok = false;
   if (impl_->dot) {

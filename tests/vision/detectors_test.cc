@@ -20,6 +20,8 @@
 #include "vision/detectors.h"
 #include "vision/spot_detector.h"
 
+#include <opencv2/core.hpp>
+
 namespace beamguide::vision {
 namespace {
 
@@ -147,7 +149,236 @@ TEST(SpotDetectors, AccuracyAgainstCrlb) {
     EXPECT_EQ(s.false_detections, 0) << name;
     EXPECT_GE(s.detection_rate, 0.995) << name;
     EXPECT_LE(s.rmse_over_crlb, bound.at(name)) << name;
+    if (name == "gauss-mle") {
+      // unbiased: each axis' mean error within 3 standard errors of zero
+      const double se = s.rmse_px / std::sqrt(double(s.detected));
+      EXPECT_LT(std::fabs(s.bias_u_px), 3.0 * se);
+      EXPECT_LT(std::fabs(s.bias_v_px), 3.0 * se);
+    }
   }
+}
+
+
+// Frames with no beam: background only, background with hot pixels (single and
+// a pair), the beam off while hot pixels stay; 8- and 16-bit. Every detector,
+// with its tracking state kept across the sequence, must never say found.
+TEST(SpotDetectors, NoFalseDetections) {
+  Rng rng(7);
+  Rng noise = rng.Split("noise");
+  std::vector<ImageFrame> frames;
+  for (int bits : {16, 8}) {
+    FrameSpec fs;
+    fs.bit_depth = bits;
+    fs.offset_adu = bits == 8 ? 20.0 : 100.0;
+    for (int k = 0; k < 60; ++k) {
+      ImageFrame f = RenderFrame(fs, {}, noise);  // background only / beam off
+      const int kind = k % 3;
+      if (kind >= 1) {
+        // hot pixels, up to full scale
+        const double full = bits == 8 ? 255.0 : 4095.0;
+        for (int h = 0; h < 6; ++h) {
+          const int x = 3 + int(rng.Uniform(0, 120)), y = 3 + int(rng.Uniform(0, 120));
+          const double val = rng.Uniform(0.3, 1.0) * full;
+          if (bits == 8) f.image.at<std::uint8_t>(y, x) = std::uint8_t(val);
+          else f.image.at<std::uint16_t>(y, x) = std::uint16_t(val);
+        }
+      }
+      if (kind == 2) {
+        // a hot pair (fails the 3-pixel search score) and a 2x2 hot cluster
+        // (passes it, fails the size test)
+        const int x = 40 + k, y = 30;
+        const int v = bits == 8 ? 250 : 3000;
+        auto set = [&](int yy, int xx) {
+          if (bits == 8) f.image.at<std::uint8_t>(yy, xx) = std::uint8_t(v);
+          else f.image.at<std::uint16_t>(yy, xx) = std::uint16_t(v);
+        };
+        set(y, x);
+        set(y, x + 1);
+        set(y + 60, x);
+        set(y + 61, x);
+        set(y + 60, x + 1);
+        set(y + 61, x + 1);
+      }
+      f.index = k;
+      frames.push_back(f);
+    }
+  }
+  for (const auto& name : SpotDetectorNames()) {
+    auto d16 = Make(name);
+    YAML::Node c8;
+    c8["offset_adu"] = 20.0;
+    auto d8 = MakeSpotDetector(name, c8, Camera());
+    int found = 0;
+    for (const ImageFrame& f : frames) {
+      const SpotMeasurement m = (f.image.depth() == CV_8U ? d8 : d16)->Detect(f);
+      if (m.found()) {
+        ++found;
+        ADD_FAILURE() << name << " frame " << f.index << " depth " << f.image.depth() << " at " << m.u_px << ","
+                      << m.v_px << " sigma " << m.sigma_px << " snr " << m.snr << " signal " << m.signal;
+      }
+    }
+    EXPECT_EQ(found, 0) << name;
+  }
+}
+
+// A real spot among hot pixels is still found where it is.
+TEST(SpotDetectors, SpotAmongHotPixels) {
+  Rng rng(9);
+  FrameSpec fs;
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = Make(name);
+    int ok = 0;
+    for (int k = 0; k < 40; ++k) {
+      SpotSpec s;
+      s.u_px = 50.0 + rng.Uniform(0, 20);
+      s.v_px = 50.0 + rng.Uniform(0, 20);
+      ImageFrame f = RenderFrame(fs, {s}, rng);
+      // hot pixels everywhere but on the spot (inside its window they would bias any centroid)
+      for (int h = 0; h < 8; ++h) {
+        const int x = 10 + 15 * h, y = 120 - 14 * h;
+        if (std::hypot(x - s.u_px, y - s.v_px) > 10.0) f.image.at<std::uint16_t>(y, x) = 4000;
+      }
+      const SpotMeasurement m = det->Detect(f);
+      if (m.found() && std::hypot(m.u_px - s.u_px, m.v_px - s.v_px) < 0.6) ++ok;
+      else ADD_FAILURE() << name << " " << ToString(m.status) << " " << m.u_px - s.u_px << " " << m.v_px - s.v_px;
+    }
+    EXPECT_EQ(ok, 40) << name;
+  }
+}
+
+// blob picks the real spot over a reflection half as bright (and the others,
+// whose ambiguity test fires only above 0.7, measure the real spot as well);
+// two equal spots are ambiguous, never found.
+TEST(SpotDetectors, ReflectionHalfAsBright) {
+  Rng rng(13);
+  FrameSpec fs;
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = Make(name);
+    int right = 0, ambiguous_equal = 0;
+    for (int k = 0; k < 30; ++k) {
+      SpotSpec real, refl;
+      real.u_px = 40.0 + rng.Uniform(0, 50);
+      real.v_px = 40.0 + rng.Uniform(0, 50);
+      refl.u_px = real.u_px + (k % 2 ? 25.0 : -22.0);
+      refl.v_px = real.v_px + (k % 3 ? 12.0 : -9.0);
+      refl.signal_e = 0.5 * real.signal_e;
+      refl.sigma_px = 1.8;  // a reflection is a little wider and dimmer
+      det->Reset();
+      const SpotMeasurement m = det->Detect(RenderFrame(fs, {real, refl}, rng));
+      if (m.found() && std::hypot(m.u_px - real.u_px, m.v_px - real.v_px) < 0.6) ++right;
+      SpotSpec twin = refl;
+      twin.signal_e = real.signal_e;
+      twin.sigma_px = real.sigma_px;
+      det->Reset();
+      const SpotMeasurement e = det->Detect(RenderFrame(fs, {real, twin}, rng));
+      if (e.status == SpotStatus::kAmbiguous) ++ambiguous_equal;
+      EXPECT_FALSE(e.found()) << name << " took one of two equal spots";
+    }
+    EXPECT_EQ(right, 30) << name;
+    EXPECT_EQ(ambiguous_equal, 30) << name;
+  }
+}
+
+// A spot cut by the image border is on_border; a clipped peak is saturated.
+TEST(SpotDetectors, BorderAndSaturation) {
+  Rng rng(17);
+  FrameSpec fs;
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = Make(name);
+    for (double u : {0.3, 1.5, 126.6}) {
+      SpotSpec s;
+      s.u_px = u;
+      s.v_px = 60.2;
+      det->Reset();
+      const SpotMeasurement m = det->Detect(RenderFrame(fs, {s}, rng));
+      EXPECT_EQ(m.status, SpotStatus::kOnBorder) << name << " u " << u << " got " << ToString(m.status) << " at "
+                                                 << m.u_px << "," << m.v_px << " snr " << m.snr << " sigma "
+                                                 << m.sigma_px << " signal " << m.signal;
+    }
+    FrameSpec sat = fs;
+    sat.bit_depth = 12;
+    SpotSpec bright;
+    bright.signal_e = 200000.0;  // peak ~14000 e- > 4095 ADU
+    det->Reset();
+    const SpotMeasurement m = det->Detect(RenderFrame(sat, {bright}, rng));
+    EXPECT_EQ(m.status, SpotStatus::kSaturated) << name << " got " << ToString(m.status);
+  }
+}
+
+// 8-bit frames work like 16-bit ones.
+TEST(SpotDetectors, EightBitFrames) {
+  Rng rng(19);
+  FrameSpec fs;
+  fs.bit_depth = 8;
+  fs.offset_adu = 20.0;
+  YAML::Node cfg;
+  cfg["offset_adu"] = 20.0;
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = MakeSpotDetector(name, cfg, Camera());
+    SpotSpec s;
+    s.signal_e = 2000.0;
+    const SpotMeasurement m = det->Detect(RenderFrame(fs, {s}, rng));
+    EXPECT_TRUE(m.found()) << name << " " << ToString(m.status);
+    EXPECT_NEAR(m.u_px, s.u_px, 0.5) << name;
+    EXPECT_NEAR(m.v_px, s.v_px, 0.5) << name;
+    double x = 0, y = 0;
+    Camera().PixelToDetector(m.u_px, m.v_px, x, y);
+    EXPECT_DOUBLE_EQ(m.x_m, x) << name;
+    EXPECT_DOUBLE_EQ(m.y_m, y) << name;
+  }
+}
+
+// Bad input: an empty image, a colour image, a float image: InputError naming the problem.
+TEST(SpotDetectors, BadInput) {
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = MakeSpotDetector(name, Camera());
+    ImageFrame empty;
+    EXPECT_THROW(det->Detect(empty), InputError) << name;
+    ImageFrame colour;
+    colour.image = cv::Mat(64, 64, CV_8UC3, cv::Scalar(10, 10, 10));
+    try {
+      det->Detect(colour);
+      ADD_FAILURE() << name << ": no error for a 3-channel image";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("3 channels"), std::string::npos) << e.what();
+    }
+    ImageFrame flt;
+    flt.image = cv::Mat(64, 64, CV_32F, cv::Scalar(1.0));
+    EXPECT_THROW(det->Detect(flt), InputError) << name;
+  }
+}
+
+// vpdot2 as a tracker: it follows a moving spot, reports the beam off as no
+// spot (dropping its tracker), and re-seeds when the spot comes back elsewhere.
+TEST(VpDot2Detector, LossAndReacquisition) {
+  Rng rng(23);
+  FrameSpec fs;
+  auto det = Make("vpdot2");
+  auto* vp = dynamic_cast<VpDot2Detector*>(det.get());
+  ASSERT_NE(vp, nullptr);
+  SpotSpec s;
+  s.u_px = 40.2;
+  s.v_px = 50.7;
+  for (int k = 0; k < 20; ++k) {
+    s.u_px += 0.8;  // moving at 0.8 px per frame
+    const SpotMeasurement m = det->Detect(RenderFrame(fs, {s}, rng));
+    ASSERT_TRUE(m.found()) << k;
+    EXPECT_NEAR(m.u_px, s.u_px, 0.6);
+    EXPECT_TRUE(vp->tracking());
+  }
+  SpotSpec off = s;
+  off.signal_e = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_EQ(det->Detect(RenderFrame(fs, {off}, rng)).status, SpotStatus::kNoSpot);
+    EXPECT_FALSE(vp->tracking());
+  }
+  s.u_px = 90.4;  // back, 30 px away: beyond what vpDot2 can follow
+  s.v_px = 80.1;
+  const SpotMeasurement m = det->Detect(RenderFrame(fs, {s}, rng));
+  EXPECT_TRUE(m.found());
+  EXPECT_NEAR(m.u_px, s.u_px, 0.6);
+  EXPECT_NEAR(m.v_px, s.v_px, 0.6);
+  EXPECT_TRUE(vp->tracking());
 }
 
 }  // namespace

@@ -1,0 +1,105 @@
+// Spot detectors: microseconds per 128x128 frame for every detector in the
+// factory (standard spot: sigma 1.5 px, 1000 e-, 10 e-/px, 2 e- read noise,
+// 16-bit, offset 100 ADU), and gauss-mle fits per second per core on an
+// 11 x 11 (2*3 sigma + 1) window.
+#include <benchmark/benchmark.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "common/rng.h"
+#include "tests/vision/synthetic_spot.h"
+#include "vision/gauss_mle.h"
+#include "vision/spot_detector.h"
+
+namespace bv = beamguide::vision;
+
+namespace {
+
+std::vector<bv::ImageFrame> Frames(int n) {
+  beamguide::Rng rng(7);
+  std::vector<bv::ImageFrame> frames;
+  for (int i = 0; i < n; ++i) {
+    bv::testing::SpotSpec s;
+    s.u_px = 60.0 + rng.Uniform(0.0, 8.0);
+    s.v_px = 60.0 + rng.Uniform(0.0, 8.0);
+    frames.push_back(bv::testing::RenderFrame(bv::testing::FrameSpec{}, {s}, rng));
+  }
+  return frames;
+}
+
+void BM_Detector(benchmark::State& state, const std::string& name) {
+  static const std::vector<bv::ImageFrame> frames = Frames(64);
+  YAML::Node cfg;
+  cfg["offset_adu"] = 100.0;
+  const bv::CameraModel camera{bv::CameraModel::Params{}};
+  auto det = bv::MakeSpotDetector(name, cfg, camera);
+  size_t i = 0;
+  int found = 0;
+  for (auto _ : state) {
+    const bv::SpotMeasurement m = det->Detect(frames[i++ % frames.size()]);
+    found += m.found();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["found_fraction"] = benchmark::Counter(double(found) / double(state.iterations()));
+}
+
+void BM_GaussMleFit(benchmark::State& state) {
+  // windows in electrons with the spot near the centre, fit from a perturbed start
+  beamguide::Rng rng(11);
+  const int h = 5, n = 2 * h + 1;
+  struct Win {
+    std::vector<double> e;
+    double u, v;
+  };
+  std::vector<Win> wins;
+  bv::testing::FrameSpec fs;
+  fs.width = fs.height = n;
+  fs.offset_adu = 0.0;
+  for (int i = 0; i < 64; ++i) {
+    bv::testing::SpotSpec s;
+    s.u_px = h + rng.Uniform(-0.5, 0.5);
+    s.v_px = h + rng.Uniform(-0.5, 0.5);
+    fs.read_noise_e = 2.0;
+    fs.offset_adu = 50.0;
+    const bv::ImageFrame f = bv::testing::RenderFrame(fs, {s}, rng);
+    Win w;
+    w.u = s.u_px;
+    w.v = s.v_px;
+    for (int y = 0; y < n; ++y) {
+      for (int x = 0; x < n; ++x) w.e.push_back(f.image.at<std::uint16_t>(y, x) - 50.0);
+    }
+    wins.push_back(std::move(w));
+  }
+  size_t i = 0;
+  int converged = 0;
+  for (auto _ : state) {
+    const Win& w = wins[i++ % wins.size()];
+    bv::GaussFitProblem p;
+    p.data_e = w.e.data();
+    p.width = p.height = n;
+    p.u_px = w.u + 0.1;
+    p.v_px = w.v - 0.1;
+    p.signal_e = 900.0;
+    p.background_e = 12.0;
+    p.sigma_px = 1.5;
+    const bv::GaussFitResult r = bv::FitPixelGaussian(p);
+    converged += r.converged;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["fits_per_s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["converged_fraction"] = benchmark::Counter(double(converged) / double(state.iterations()));
+}
+
+const int kRegistered = [] {
+  for (const std::string& name : bv::SpotDetectorNames()) {
+    benchmark::RegisterBenchmark(("Detect/" + name).c_str(), BM_Detector, name)->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::RegisterBenchmark("GaussMleFit/11x11", BM_GaussMleFit)->Unit(benchmark::kMicrosecond);
+  return 0;
+}();
+
+}  // namespace
+
