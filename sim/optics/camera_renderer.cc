@@ -37,6 +37,7 @@ void CameraRenderer::Params::Validate() const {
   RequireNonNegative(ambient_e_per_px_per_s, k + "ambient_e_per_px_per_s");
   RequireNonNegative(dark_current_e_per_s, k + "dark_current_e_per_s");
   RequireNonNegative(read_noise_e, k + "read_noise_e");
+  RequireNonNegative(row_noise_e, k + "row_noise_e");
   RequirePositive(gain_e_per_adu, k + "gain_e_per_adu");
   RequireNonNegative(black_level_adu, k + "black_level_adu");
   if (bit_depth < 1 || bit_depth > 16) {
@@ -311,8 +312,11 @@ void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
         const double wi = e * col_w_[i - wu0_];
         if (wi < 1e-300) continue;
         const double m = mv + slope * (col_mean_[i - wu0_] - mu);
-        double rp = NormalCdf((j0 - 0.5 - m) / sc);
-        for (int j = j0; j < j1; ++j) {
+        // only the rows the conditional normal reaches
+        const int jc0 = std::max(j0, static_cast<int>(std::floor(m - params_.window_sigmas * sc + 0.5)));
+        const int jc1 = std::min(j1, static_cast<int>(std::floor(m + params_.window_sigmas * sc + 0.5)) + 1);
+        double rp = NormalCdf((jc0 - 0.5 - m) / sc);
+        for (int j = jc0; j < jc1; ++j) {
           const double c = NormalCdf((j + 0.5 - m) / sc);
           window_[static_cast<std::size_t>(j - wv0_) * ww + (i - wu0_)] += wi * (c - rp);
           rp = c;
@@ -438,6 +442,18 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
     bool sat = false;
     img.ptr<std::uint16_t>(v)[u] = DrawPixel(hot_e_, rng, sat);
     out.saturated_pixels += sat;
+  }
+  // row noise: one offset per row, dithered to whole ADU
+  if (params_.row_noise_e > 0.0) {
+    const double s_adu = params_.row_noise_e / params_.gain_e_per_adu;
+    for (int v = 0; v < h; ++v) {
+      const int off = static_cast<int>(std::floor(s_adu * rng.Normal() + rng.Uniform()));
+      if (off == 0) continue;
+      std::uint16_t* row = img.ptr<std::uint16_t>(v);
+      for (int u = 0; u < w; ++u) {
+        row[u] = static_cast<std::uint16_t>(std::clamp(static_cast<int>(row[u]) + off, 0, static_cast<int>(adc_max_)));
+      }
+    }
   }
   caller_rng = rng;
 }

@@ -17,7 +17,9 @@
 //  - noise: photon shot noise (Poisson) of signal + ambient + dark, full-well
 //    clipping of the charge, Gaussian read noise, gain e-/ADU, black level,
 //    rounding and clipping to `bit_depth` bits; hot pixels (a fixed pattern
-//    drawn once from the fixed-pattern seed) with a high dark current; an
+//    drawn once from the fixed-pattern seed) with a high dark current;
+//    optional row noise (a Gaussian offset per row and frame, added in ADU
+//    with dithered rounding so that its mean and variance hold); an
 //    optional dimmer second "reflection" spot at a fixed offset on D;
 //  - cheap background: pixels without signal take their ADU value from a
 //    table of the exact background ADU distribution (Poisson (x) normal,
@@ -81,13 +83,14 @@ class CameraRenderer {
     int bit_depth = 12;
     double full_well_e = 10000.0;
     bool shot_noise = true;              // false: no Poisson noise (read noise is read_noise_e)
+    double row_noise_e = 0.0;            // CMOS row noise: one Gaussian offset per row and frame
     double hot_pixel_fraction = 1.0e-4;  // fraction of pixels that are hot (0: none)
     double hot_pixel_dark_e_per_s = 2.0e6;
     double reflection_relative_intensity = 0.0;  // second spot's signal / main signal (0: off)
     std::array<double, 2> reflection_offset_m{1.5e-3, 0.0};  // on D, from the main spot
     double reflection_diameter_scale = 1.5;      // its size relative to the main spot
     double window_sigmas = 6.0;          // half-width of the rendered window, in spot sigmas
-    double motion_step_sigmas = 0.3;     // max spot travel between blur sub-exposures
+    double motion_step_sigmas = 0.5;     // max spot travel between blur sub-exposures
     double exact_noise_threshold_e = 0.05;  // pixels with less signal use the background table
 
     template <class V>
@@ -109,6 +112,7 @@ class CameraRenderer {
       v("bit_depth", bit_depth);
       v("full_well_e", full_well_e);
       v("shot_noise", shot_noise);
+      v("row_noise_e", row_noise_e);
       v("hot_pixel_fraction", hot_pixel_fraction);
       v("hot_pixel_dark_e_per_s", hot_pixel_dark_e_per_s);
       v("reflection_relative_intensity", reflection_relative_intensity);

@@ -163,6 +163,34 @@ TEST(CameraRenderer, NoiseMatchesShotReadAndBackgroundModel) {
   EXPECT_NEAR(ratio, 1.0, 0.03);
 }
 
+TEST(CameraRenderer, RowNoiseOffsetsWholeRows) {
+  // variance of row means = row_noise^2 / g^2 + 1/12 (dither) + pixel variance / width,
+  // over 100 frames x 128 rows (standard error of the variance about 1.3 %): within 6 %
+  CameraRenderer::Params p;
+  p.hot_pixel_fraction = 0.0;
+  p.row_noise_e = 10.0;
+  const CameraRenderer cam(p);
+  Rng rng(8);
+  BeamHit off;
+  double s1 = 0, s2 = 0;
+  int n = 0;
+  CameraRender r;
+  for (int f = 0; f < 100; ++f) {
+    cam.RenderInto(off, off, f, 0, rng, r);
+    for (int v = 0; v < r.frame.image.rows; ++v) {
+      const double m = cv::mean(r.frame.image.row(v))[0];
+      s1 += m;
+      s2 += m * m;
+      ++n;
+    }
+  }
+  const double var = s2 / n - (s1 / n) * (s1 / n);
+  const double g = p.gain_e_per_adu;
+  const double pixel_var = (cam.background_e() + p.read_noise_e * p.read_noise_e) / (g * g) + 1.0 / 12.0;
+  const double model = std::pow(p.row_noise_e / g, 2) + 1.0 / 12.0 + pixel_var / p.camera.width_px;
+  EXPECT_NEAR(var / model, 1.0, 0.06);
+}
+
 TEST(CameraRenderer, SaturationClipsAtFullWell) {
   CameraRenderer::Params p;
   p.beam_power_w = 0.1;  // far beyond full well
