@@ -243,6 +243,52 @@ TEST(ArmPlant, BacklashLeavesASteadyStateErrorAfterAnImpulseUnderJointControl) {
   EXPECT_GT(largest, 0.15e-3);  // tenths of a millimetre
 }
 
+TEST(ArmPlant, TipForceInToolOrWorldFrameAndAsATimeFunction) {
+  Params p = Koren();
+  p.joint1.locked = p.joint2.locked = true;
+  p.link2.damping_ratio = 0.7;
+  auto settled = [&](auto setup) {
+    ArmPlant plant(p);
+    setup(plant);
+    plant.Advance(1.5);
+    return plant.State().tip_deflection_m;
+  };
+  const double tool_y = settled([](ArmPlant& a) { a.SetTipForce(Eigen::Vector2d(0.0, 5.0), ForceFrame::kTool); });
+  const double tool_x = settled([](ArmPlant& a) { a.SetTipForce(Eigen::Vector2d(5.0, 0.0), ForceFrame::kTool); });
+  // at q = (0, 90 deg) the tool y axis is world -x
+  const double world = settled([](ArmPlant& a) { a.SetTipForce(Eigen::Vector2d(-5.0, 0.0), ForceFrame::kWorld); });
+  const double fn = settled([](ArmPlant& a) {
+    a.SetTipForceFunction([](double t) { return Eigen::Vector2d(0.0, t < 0.2 ? 0.0 : 5.0); }, ForceFrame::kTool);
+  });
+  EXPECT_NEAR(tool_y, 0.6e-3, 0.012e-3);
+  EXPECT_NEAR(std::fabs(tool_x), 0.0, 1e-6);  // along the link: no bending
+  EXPECT_NEAR(world, tool_y, 1e-8);
+  EXPECT_NEAR(fn, tool_y, 0.005e-3);
+  // an impulse J along y starts the tip at J / m_eff: the tip moves the right way
+  ArmPlant plant(p);
+  plant.ApplyTipImpulse(Eigen::Vector2d(0.0, 0.05), ForceFrame::kTool);
+  plant.Advance(0.01);
+  EXPECT_GT(plant.State().tip_deflection_m, 0.0);
+}
+
+TEST(ArmPlant, ConstantLoadUnderJointControlAddsBacklashAndGearToTheLinkDeflection) {
+  // the paper's Fig. 7 set-up: joint servo holding, 5 N along the flexible axis
+  const Params p = Koren();
+  ArmPlant plant(p);
+  const ArmState s0 = plant.State();
+  const Eigen::Vector2d y_T = s0.X_WT.linear().block<2, 1>(0, 1);
+  plant.SetTipForce(Eigen::Vector2d(0.0, 5.0), ForceFrame::kTool);
+  HoldJoints(plant, s0.motor_angle_rad, 3.0);
+  const ArmState s = plant.State();
+  const double dev = (s.X_WT.translation() - s0.X_WT.translation()).head<2>().dot(y_T);
+  const double l2 = p.geometry.true_link2_m();
+  const double expect = 0.6e-3 + 0.5 * p.joint2.backlash_rad * l2 + 5.0 * l2 * l2 / p.joint2.gear_stiffness_n_m_per_rad;
+  std::printf("5 N under joint control: tip deviation %.4f mm (link %.4f mm; link + half backlash + gear %.4f mm)\n",
+              dev * 1e3, s.tip_deflection_m * 1e3, expect * 1e3);
+  EXPECT_NEAR(s.tip_deflection_m, 0.6e-3, 0.012e-3);
+  EXPECT_NEAR(dev, expect, 0.03e-3);
+}
+
 TEST(ArmPlant, SameInputsGiveTheSameTrajectoryBitForBit) {
   auto run = [](std::vector<double>* out) {
     ArmPlant plant(Koren());
