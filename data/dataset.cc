@@ -41,6 +41,8 @@ std::string DatasetManifest::ToYaml() const {
   out << YAML::Key << "bit_depth" << YAML::Value << bit_depth;
   out << YAML::Key << "pixel_pitch_m" << YAML::Value << pixel_pitch_m;
   out << YAML::Key << "gain_e_per_adu" << YAML::Value << gain_e_per_adu;
+  out << YAML::Key << "black_level_adu" << YAML::Value << black_level_adu;
+  out << YAML::Key << "read_noise_e" << YAML::Value << read_noise_e;
   vision::CameraModel::Params cam = camera;  // the camera always has the frames' size
   cam.width_px = width_px;
   cam.height_px = height_px;
@@ -99,7 +101,7 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   if (!root.IsMap()) throw InputError(where + ": expected a YAML map");
   static const std::set<std::string> known = {
       "format", "format_version", "sensor", "width_px", "height_px", "bit_depth", "pixel_pitch_m",
-      "gain_e_per_adu", "camera", "units", "has_truth", "extra_columns", "conditions",
+      "gain_e_per_adu", "black_level_adu", "read_noise_e", "camera", "units", "has_truth", "extra_columns", "conditions",
       "provenance", "frame_count", "complete"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
@@ -126,6 +128,9 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   m.pixel_pitch_m = Read<double>(root, "pixel_pitch_m", where, false, 0.0);
   m.gain_e_per_adu = Read<double>(root, "gain_e_per_adu", where, false, 1.0);
   if (!(m.gain_e_per_adu > 0.0)) throw InputError(where + ": gain_e_per_adu must be > 0");
+  m.black_level_adu = Read<double>(root, "black_level_adu", where, false, 0.0);
+  m.read_noise_e = Read<double>(root, "read_noise_e", where, false, 0.0);
+  if (!(m.read_noise_e >= 0.0)) throw InputError(where + ": read_noise_e must be >= 0");
   m.camera.width_px = m.width_px;
   m.camera.height_px = m.height_px;
   if (root["camera"]) {

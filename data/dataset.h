@@ -44,6 +44,8 @@ struct DatasetManifest {
   double pixel_pitch_m = 0.0;            // sensor pixel pitch; 0 = unknown
   vision::CameraModel::Params camera;    // detector-plane geometry (metres per pixel etc.)
   double gain_e_per_adu = 1.0;           // photo-electrons per pixel count
+  double black_level_adu = 0.0;          // pedestal added before quantisation
+  double read_noise_e = 0.0;             // read noise, electrons rms; 0 = unknown
   bool has_truth = false;                // frames.csv carries SpotTruth columns
   std::vector<std::string> extra_columns;  // after the core columns, e.g. theta1_rad
   std::vector<DatasetCondition> conditions;

@@ -1,0 +1,235 @@
+// `beamguide bench [--dataset DIR | --synthetic FILE] --detectors LIST|all`:
+// every chosen detector on the same frames, per condition, in parallel
+// (data/bench_runner.h). Writes into --out: bench.md and bench.csv (detector x
+// condition -> bias, RMSE px, RMSE / CRLB, detection rate, false detections,
+// us per frame), bench.json, errors.csv and timings.csv (per frame), and the
+// plots of scripts/plot_bench.py. Without --dataset or --synthetic it renders
+// the standard sweep (cmd_record.cc). Progress goes to stderr; stdout gets the
+// Markdown table, or bench.json with --json.
+#include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "apps/command.h"
+#include "common/atomic_file.h"
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "data/bench_runner.h"
+#include "data/csv.h"
+#include "data/frame_source.h"
+#include "vision/spot_detector.h"
+
+namespace beamguide::apps {
+
+// Defined in cmd_record.cc.
+using SweepFrameSink =
+    std::function<void(const vision::ImageFrame&, const vision::SpotTruth&, const std::string& condition)>;
+data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string& where, std::int64_t seed_override,
+                                  int frames_override, const std::function<void(const data::DatasetManifest&)>& begin,
+                                  const SweepFrameSink& sink);
+YAML::Node StandardSweep();
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchArgs {
+  std::string dataset;
+  std::string synthetic;
+  std::string detectors = "all";
+  std::string detector_config;
+  std::string out = "results/bench";
+  int threads = 0;
+  std::int64_t seed = -1;
+  int frames = 0;
+  bool json = false;
+  bool no_plots = false;
+  bool skip_bad_frames = false;
+  bool quiet = false;
+};
+
+std::string ResolveInput(const std::string& path) {
+  std::error_code ec;
+  const fs::path p(path);
+  if (p.is_absolute() || fs::exists(p, ec)) return path;
+  const fs::path from_root = fs::path(BEAMGUIDE_SOURCE_DIR) / p;
+  if (fs::exists(from_root, ec) || fs::exists(from_root.parent_path(), ec)) return from_root.string();
+  return path;
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json BenchJson(const std::vector<data::BenchResult>& results, const nlohmann::json& meta) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : results) {
+    nlohmann::json cond = nlohmann::json::object();
+    cond["id"] = r.condition.id;
+    for (const auto& [k, v] : r.condition.values) cond[k] = v;
+    for (const char* key : {"spot_sigma_px", "signal_e", "background_e_per_px", "read_noise_e"}) {
+      if (!cond.contains(key)) cond[key] = nullptr;
+    }
+    list.push_back({{"detector", r.detector},
+                    {"condition", cond},
+                    {"frames", r.frames},
+                    {"bias_u_px", Num(r.bias_u_px)},
+                    {"bias_v_px", Num(r.bias_v_px)},
+                    {"rmse_px", Num(r.rmse_px)},
+                    {"crlb_px", Num(r.crlb_px)},
+                    {"rmse_over_crlb", Num(r.rmse_over_crlb)},
+                    {"detection_rate", r.detection_rate},
+                    {"false_detections", r.false_detections < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.false_detections)},
+                    {"us_per_frame", r.us_per_frame},
+                    {"us_per_frame_median", r.us_per_frame_median}});
+  }
+  nlohmann::json j = meta;
+  j["results"] = list;
+  return j;
+}
+
+int RunBenchCommand(const BenchArgs& args) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  if (!args.dataset.empty() && !args.synthetic.empty()) {
+    throw ConfigError("bench: give --dataset or --synthetic, not both");
+  }
+  // detectors
+  std::vector<std::string> detectors;
+  if (args.detectors == "all") {
+    detectors = vision::SpotDetectorNames();
+  } else {
+    std::stringstream ss(args.detectors);
+    for (std::string d; std::getline(ss, d, ',');) {
+      if (!d.empty()) detectors.push_back(d);
+    }
+    if (detectors.empty()) throw ConfigError("bench: --detectors lists no detector");
+  }
+  const int threads = args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+
+  // frames: a dataset / folder / video, or a rendered sweep in memory
+  const auto t0 = std::chrono::steady_clock::now();
+  data::DatasetManifest manifest;
+  std::vector<data::FrameRecord> frames;
+  std::string source;
+  if (!args.dataset.empty()) {
+    data::ReadOptions read;
+    read.skip_bad_frames = args.skip_bad_frames;
+    auto src = data::OpenFrameSource(ResolveInput(args.dataset), read);
+    manifest = src->info().manifest;
+    if (!args.quiet) std::cerr << "bench: reading " << src->info().path << "\n";
+    frames = data::ReadAll(*src);
+    source = src->info().kind + " " + src->info().path;
+  } else {
+    const YAML::Node scenario = args.synthetic.empty() ? StandardSweep() : LoadYamlFile(args.synthetic);
+    const std::string where = args.synthetic.empty() ? "standard sweep" : args.synthetic;
+    if (!args.quiet) std::cerr << "bench: rendering the " << where << "\n";
+    manifest = RenderSweep(scenario, where, args.seed, args.frames, nullptr,
+                           [&](const vision::ImageFrame& f, const vision::SpotTruth& t, const std::string& c) {
+                             data::FrameRecord r;
+                             r.frame = f;
+                             r.has_truth = true;
+                             r.truth = t;
+                             r.condition = c;
+                             r.file = c + "#" + std::to_string(f.index);
+                             frames.push_back(std::move(r));
+                           });
+    source = "synthetic " + where + " (seed " + manifest.provenance["seed"] + ")";
+  }
+  if (frames.empty()) throw InputError("bench: the source gave no frame");
+  const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // run
+  data::BenchOptions opt;
+  opt.detectors = detectors;
+  opt.threads = threads;
+  if (!args.detector_config.empty()) opt.detector_config = LoadYamlFile(args.detector_config);
+  if (!args.quiet) {
+    opt.progress = [](int done, int total, const std::string& d, const std::string& c) {
+      std::cerr << "bench: " << done << "/" << total << " (" << d << ", " << c << ")" << std::string(10, ' ')
+                << "\r" << std::flush;
+    };
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto results = data::RunBench(manifest, frames, opt);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  if (!args.quiet) {
+    std::cerr << std::string(60, ' ') << "\r" << "bench: " << results.size() << " detector x condition cells, "
+              << frames.size() << " frames, " << threads << " threads: " << run_s << " s (frames ready in "
+              << load_s << " s)\n";
+  }
+
+  // outputs
+  std::error_code ec;
+  fs::create_directories(args.out, ec);
+  if (ec) throw InputError(args.out + ": cannot create folder: " + ec.message());
+  const fs::path out(args.out);
+  nlohmann::json meta = {{"source", source},
+                         {"detectors", detectors},
+                         {"threads", threads},
+                         {"frames", frames.size()},
+                         {"wall_s", run_s},
+                         {"beamguide_version", BEAMGUIDE_VERSION}};
+  const nlohmann::json j = BenchJson(results, meta);
+  const std::string markdown = data::BenchTable(results, true);
+  WriteFileAtomic((out / "bench.md").string(), "# beamguide bench: " + source + "\n\n" + markdown);
+  WriteFileAtomic((out / "bench.csv").string(), data::BenchTable(results, false));
+  WriteFileAtomic((out / "bench.json").string(), j.dump(2) + "\n");
+  std::string errors = "detector,condition,err_u_px,err_v_px\n", timings = "detector,condition,us\n";
+  for (const auto& r : results) {
+    for (std::size_t i = 0; i < r.err_u_px.size(); ++i) {
+      errors += r.detector + "," + r.condition.id + "," + data::FormatDouble(r.err_u_px[i]) + "," +
+                data::FormatDouble(r.err_v_px[i]) + "\n";
+    }
+    for (float us : r.us) timings += r.detector + "," + r.condition.id + "," + data::FormatDouble(us) + "\n";
+  }
+  WriteFileAtomic((out / "errors.csv").string(), errors);
+  WriteFileAtomic((out / "timings.csv").string(), timings);
+
+  // plots (a missing matplotlib is a warning, not a failure)
+  if (!args.no_plots) {
+    const std::string python = BEAMGUIDE_PYTHON;
+    const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_bench.py";
+    if (python.empty() || !fs::exists(script, ec)) {
+      std::cerr << "beamguide: warning: no python or " << script << ": plots skipped\n";
+    } else {
+      const std::string cmd = "'" + python + "' '" + script + "' '" + out.string() + "' 1>&2";
+      if (std::system(cmd.c_str()) != 0) std::cerr << "beamguide: warning: plotting failed: " << cmd << "\n";
+    }
+  }
+  if (args.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << markdown << "\nbench: results in " << out.string() << "\n";
+  }
+  return 0;
+}
+
+const CommandRegistrar kBench(
+    "bench", "Benchmark spot detectors over a dataset or a synthetic sweep", [](CLI::App& sub) {
+      auto args = std::make_shared<BenchArgs>();
+      auto* dataset = sub.add_option("--dataset", args->dataset, "dataset folder, image folder/glob or video");
+      sub.add_option("--synthetic", args->synthetic, "sweep scenario YAML rendered in memory (see record)")
+          ->excludes(dataset);
+      sub.add_option("--detectors", args->detectors, "comma-separated detector names, or all")->capture_default_str();
+      sub.add_option("--detector-config", args->detector_config, "YAML map: detector name -> its keys");
+      sub.add_option("--out", args->out, "output folder")->capture_default_str();
+      sub.add_option("--threads", args->threads, "worker threads (default: all cores)");
+      sub.add_option("--seed", args->seed, "seed of the synthetic sweep (default: the scenario's)");
+      sub.add_option("--frames", args->frames, "frames per condition of the synthetic sweep");
+      sub.add_flag("--json", args->json, "print bench.json to stdout instead of the Markdown table");
+      sub.add_flag("--no-plots", args->no_plots, "do not run scripts/plot_bench.py");
+      sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames of --dataset");
+      sub.add_flag("--quiet", args->quiet, "no progress on stderr");
+      return [args]() { return RunBenchCommand(*args); };
+    });
+
+}  // namespace
+}  // namespace beamguide::apps

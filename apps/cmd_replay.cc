@@ -1,0 +1,218 @@
+// `beamguide replay SOURCE --detector NAME [--out DIR]`: runs one spot detector
+// over every frame of a dataset, image folder / glob, or video, and writes
+// detections.csv (frame, file, found, u_px, v_px, sigma_u_px, sigma_v_px,
+// signal, status); with ground truth also stats.json (vision/accuracy_stats.h).
+// Without --out the detections go to stdout and the summary to stderr.
+#include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "common/atomic_file.h"
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "data/bench_runner.h"
+#include "data/csv.h"
+#include "data/frame_source.h"
+#include "data/prefetch_source.h"
+#include "vision/accuracy_stats.h"
+#include "vision/spot_detector.h"
+
+namespace beamguide::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReplayArgs {
+  std::string source;
+  std::string detector = "cog";
+  std::string detector_config;
+  std::string camera;
+  std::string out;
+  bool skip_bad_frames = false;
+  bool quiet = false;
+};
+
+// A relative path that does not exist from here is also tried from the repo root.
+std::string ResolveInput(const std::string& path) {
+  std::error_code ec;
+  const fs::path p(path);
+  if (p.is_absolute() || fs::exists(p, ec)) return path;
+  const fs::path from_root = fs::path(BEAMGUIDE_SOURCE_DIR) / p;
+  const fs::path parent = from_root.parent_path();
+  if (fs::exists(from_root, ec) || (path.find_first_of("*?[") != std::string::npos && fs::exists(parent, ec))) {
+    return from_root.string();
+  }
+  return path;
+}
+
+int RunReplay(const ReplayArgs& args) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  // source, camera, detector
+  data::ReadOptions read;
+  read.skip_bad_frames = args.skip_bad_frames;
+  auto source = data::Prefetch(data::OpenFrameSource(ResolveInput(args.source), read), 32);
+  const data::SourceInfo info = source->info();
+  vision::CameraModel::Params cam = info.manifest.camera;
+  if (!args.camera.empty()) {
+    LoadParams(LoadYamlFile(args.camera), args.camera, cam);
+    if (cam.width_px != info.manifest.width_px || cam.height_px != info.manifest.height_px) {
+      throw ConfigError(args.camera + ": camera is " + std::to_string(cam.width_px) + "x" +
+                        std::to_string(cam.height_px) + " but the frames are " +
+                        std::to_string(info.manifest.width_px) + "x" + std::to_string(info.manifest.height_px));
+    }
+  }
+  const vision::CameraModel camera(cam);
+  YAML::Node config = args.detector_config.empty() ? YAML::Node(YAML::NodeType::Map) : LoadYamlFile(args.detector_config);
+  if (config.IsNull()) config = YAML::Node(YAML::NodeType::Map);
+  if (!config.IsMap()) throw ConfigError(args.detector_config + ": expected a map of detector keys");
+  // what a calibrated system knows about its sensor (a dataset's manifest says it)
+  if (info.kind == "dataset") {
+    if (!config["gain_e_per_adu"]) config["gain_e_per_adu"] = info.manifest.gain_e_per_adu;
+    if (!config["offset_adu"]) config["offset_adu"] = info.manifest.black_level_adu;
+    if (!config["read_noise_e"] && info.manifest.read_noise_e > 0.0) config["read_noise_e"] = info.manifest.read_noise_e;
+  }
+  auto detector = vision::MakeSpotDetector(args.detector, config, camera);
+
+  // outputs: detections.csv.part, renamed when the whole source was read
+  std::FILE* csv = stdout;
+  std::string csv_path, part_path;
+  if (!args.out.empty()) {
+    std::error_code ec;
+    fs::create_directories(args.out, ec);
+    if (ec) throw InputError(args.out + ": cannot create folder: " + ec.message());
+    csv_path = (fs::path(args.out) / "detections.csv").string();
+    part_path = csv_path + ".part";
+    csv = std::fopen(part_path.c_str(), "wb");
+    if (!csv) throw InputError("cannot open " + part_path + " for writing");
+  }
+  std::ostream& report = args.out.empty() ? std::cerr : std::cout;
+  std::fputs("frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status\n", csv);
+
+  vision::AccuracyStats stats;
+  data::FrameRecord rec;
+  std::int64_t frames = 0, found = 0;
+  double detect_s = 0.0;
+  bool any_truth = false;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_progress = t0;
+  try {
+    while (source->Next(rec)) {
+      const auto a = std::chrono::steady_clock::now();
+      const vision::SpotMeasurement m = detector->Detect(rec.frame);
+      const auto b = std::chrono::steady_clock::now();
+      const double us = std::chrono::duration<double, std::micro>(b - a).count();
+      detect_s += 1e-6 * us;
+      ++frames;
+      found += m.found() ? 1 : 0;
+      if (rec.has_truth) {
+        any_truth = true;
+        const data::DatasetCondition* c = info.manifest.FindCondition(rec.condition);
+        double sd_u = 0.0, sd_v = 0.0;
+        if (!data::FrameCrlb(rec.truth, data::NoiseOf(info.manifest, c ? *c : data::DatasetCondition{}), sd_u, sd_v)) {
+          sd_u = sd_v = 0.0;
+        }
+        stats.Add(m, rec.truth, us, sd_u, sd_v);
+      }
+      std::string row = std::to_string(rec.frame.index) + "," + rec.file + "," + (m.found() ? "1" : "0") + "," +
+                        data::FormatDouble(m.u_px) + "," + data::FormatDouble(m.v_px) + "," +
+                        data::FormatDouble(std::sqrt(std::max(0.0, m.cov_uu_px2))) + "," +
+                        data::FormatDouble(std::sqrt(std::max(0.0, m.cov_vv_px2))) + "," +
+                        data::FormatDouble(m.signal) + "," + vision::ToString(m.status) + "\n";
+      std::fputs(row.c_str(), csv);
+      if (!args.quiet && std::chrono::duration<double>(b - last_progress).count() > 0.5) {
+        last_progress = b;
+        std::cerr << "replay: " << frames << (info.frames > 0 ? "/" + std::to_string(info.frames) : "")
+                  << " frames\r" << std::flush;
+      }
+    }
+  } catch (const InputError& e) {
+    if (csv != stdout) {
+      std::fclose(csv);
+      throw InputError(std::string(e.what()) + " [the " + std::to_string(frames) +
+                       " detections before it are in " + part_path + "]");
+    }
+    std::fflush(csv);
+    throw;
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (csv != stdout) {
+    if (std::fclose(csv) != 0 || std::rename(part_path.c_str(), csv_path.c_str()) != 0) {
+      throw InputError("cannot finish " + csv_path);
+    }
+  } else {
+    std::fflush(stdout);
+  }
+
+  // summary and statistics
+  nlohmann::json j;
+  j["source"] = info.path;
+  j["source_kind"] = info.kind;
+  j["detector"] = args.detector;
+  j["frames"] = frames;
+  j["found"] = found;
+  j["skipped_bad_frames"] = source->skipped();
+  j["us_per_frame_detect"] = frames ? 1e6 * detect_s / static_cast<double>(frames) : 0.0;
+  j["frames_per_s"] = wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0;
+  if (any_truth) {
+    const vision::AccuracyStats::Summary s = stats.summary();
+    j["truth"] = true;
+    j["with_spot"] = s.with_spot;
+    j["detected"] = s.detected;
+    j["bias_u_px"] = s.bias_u_px;
+    j["bias_v_px"] = s.bias_v_px;
+    j["rmse_u_px"] = s.rmse_u_px;
+    j["rmse_v_px"] = s.rmse_v_px;
+    j["rmse_px"] = s.rmse_px;
+    j["crlb_u_px"] = s.crlb_u_px;
+    j["crlb_v_px"] = s.crlb_v_px;
+    j["rmse_over_crlb"] = s.rmse_over_crlb;
+    j["detection_rate"] = s.detection_rate;
+    j["false_detections"] = s.false_detections;
+    j["wrong_spot"] = s.wrong_spot;
+  } else {
+    j["truth"] = false;
+  }
+  if (!args.out.empty()) WriteFileAtomic((fs::path(args.out) / "stats.json").string(), j.dump(2) + "\n");
+  if (!args.quiet) std::cerr << std::string(40, ' ') << "\r";
+  report << "replay: " << frames << " frames from " << info.kind << " " << info.path << ", " << found
+         << " found by " << args.detector;
+  if (source->skipped() > 0) report << ", " << source->skipped() << " bad frames skipped";
+  report << "; " << j["us_per_frame_detect"].get<double>() << " us/frame detect, "
+         << j["frames_per_s"].get<double>() << " frames/s\n";
+  if (any_truth) {
+    report << "replay: rmse " << j["rmse_px"].get<double>() << " px, bias (" << j["bias_u_px"].get<double>()
+           << ", " << j["bias_v_px"].get<double>() << ") px, rmse/crlb " << j["rmse_over_crlb"].get<double>()
+           << ", detection rate " << j["detection_rate"].get<double>()
+           << ", false detections " << j["false_detections"].get<std::int64_t>() << "\n";
+  }
+  return 0;
+}
+
+const CommandRegistrar kReplay(
+    "replay", "Run a spot detector over a dataset, image folder/glob or video", [](CLI::App& sub) {
+      auto args = std::make_shared<ReplayArgs>();
+      sub.add_option("source", args->source, "dataset folder, image folder, glob ('dir/*.png') or video")
+          ->required();
+      sub.add_option("--detector", args->detector, "detector name (" + [] {
+        std::string s;
+        for (const auto& n : vision::SpotDetectorNames()) s += (s.empty() ? "" : ", ") + n;
+        return s;
+      }() + ")")->capture_default_str();
+      sub.add_option("--detector-config", args->detector_config, "YAML map of the detector's keys");
+      sub.add_option("--camera", args->camera, "YAML camera model (for sources without a manifest)");
+      sub.add_option("--out", args->out, "folder for detections.csv and stats.json (default: CSV to stdout)");
+      sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames instead of failing");
+      sub.add_flag("--quiet", args->quiet, "no progress on stderr");
+      return [args]() { return RunReplay(*args); };
+    });
+
+}  // namespace
+}  // namespace beamguide::apps
