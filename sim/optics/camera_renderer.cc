@@ -80,6 +80,7 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
     }
   }
   std::sort(hot_pixels_.begin(), hot_pixels_.end());
+  hot_mask_.assign(taken.begin(), taken.end());
 
   // exact ADU distribution of a background pixel: Poisson charge (clipped at
   // full well), Gaussian read noise, gain, black level, rounding, clipping
@@ -227,8 +228,9 @@ int CameraRenderer::MakeSpots(const BeamHit& start, const BeamHit& end, std::arr
   r.u1 += du;
   r.v0 += dv;
   r.v1 += dv;
+  // a ghost: a defocused round-ish blob, axis-aligned (separable, cheap)
   r.cuu *= k2;
-  r.cuv *= k2;
+  r.cuv = 0.0;
   r.cvv *= k2;
   r.signal_e = s.signal_e * params_.reflection_relative_intensity;
   return 2;
@@ -269,6 +271,7 @@ void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
   // conditional normal of v given u (exact for a tilted ellipse)
   const double slope = s.cuv / s.cuu;
   const double sc = separable ? sv : std::sqrt(std::max(s.cvv - s.cuv * slope, 1e-12 * s.cvv));
+  const double inv_sc = 1.0 / sc;
   col_w_.resize(ww + 1);
   col_mean_.resize(ww + 1);
   row_edge_.resize(wh + 1);
@@ -315,9 +318,9 @@ void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
         // only the rows the conditional normal reaches
         const int jc0 = std::max(j0, static_cast<int>(std::floor(m - params_.window_sigmas * sc + 0.5)));
         const int jc1 = std::min(j1, static_cast<int>(std::floor(m + params_.window_sigmas * sc + 0.5)) + 1);
-        double rp = NormalCdf((jc0 - 0.5 - m) / sc);
+        double rp = NormalCdfFast((jc0 - 0.5 - m) * inv_sc);
         for (int j = jc0; j < jc1; ++j) {
-          const double c = NormalCdf((j + 0.5 - m) / sc);
+          const double c = NormalCdfFast((j + 0.5 - m) * inv_sc);
           window_[static_cast<std::size_t>(j - wv0_) * ww + (i - wu0_)] += wi * (c - rp);
           rp = c;
         }
@@ -404,9 +407,7 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
   }
   std::size_t next_hot = 0;
   const double inv_gain = 1.0 / params_.gain_e_per_adu;
-  auto is_hot = [&](int idx) {
-    return std::binary_search(hot_pixels_.begin(), hot_pixels_.end(), idx);
-  };
+  auto is_hot = [&](int idx) { return hot_mask_[idx] != 0; };
   for (int j = 0; j < wh; ++j) {
     const double* row = &window_[static_cast<std::size_t>(j) * ww];
     std::uint16_t* dst = img.ptr<std::uint16_t>(wv0_ + j) + wu0_;

@@ -175,6 +175,7 @@ class CameraRenderer {
   double hot_e_;
   double adc_max_;
   std::vector<int> hot_pixels_;
+  std::vector<std::uint8_t> hot_mask_;  // one byte per pixel
   std::vector<std::uint16_t> background_table_;
   std::vector<float> background_e_table_;  // 2^12 + 1 quantiles of Poisson(background) + read noise, e-
   // per-frame scratch (the renderer is not thread-safe; one per thread)

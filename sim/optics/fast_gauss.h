@@ -4,6 +4,8 @@
 // 0 or 1 and the density 0 (both below 1e-18 there).
 #pragma once
 
+#include <algorithm>
+
 namespace beamguide::sim {
 
 namespace detail {
@@ -32,6 +34,15 @@ inline double NormalCdf(double z) {
   if (!(z > kGaussLo)) return 0.0;
   if (z >= kGaussHi) return 1.0;
   const double x = (z - kGaussLo) * kGaussScale;
+  const int i = static_cast<int>(x);
+  return Hermite(kGaussTables.cdf[i], kGaussTables.cdf[i + 1], kGaussTables.pdf[i], kGaussTables.pdf[i + 1], x - i);
+}
+
+// Phi(z) without branches, for inner loops (same values as NormalCdf up to
+// 1e-19 beyond |z| = 9)
+inline double NormalCdfFast(double z) {
+  using namespace detail;
+  const double x = std::min(std::max((z - kGaussLo) * kGaussScale, 0.0), (kGaussHi - kGaussLo) * kGaussScale - 1e-9);
   const int i = static_cast<int>(x);
   return Hermite(kGaussTables.cdf[i], kGaussTables.cdf[i + 1], kGaussTables.pdf[i], kGaussTables.pdf[i + 1], x - i);
 }
