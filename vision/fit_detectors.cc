@@ -102,17 +102,31 @@ SpotMeasurement CorrelationDetector::Detect(const ImageFrame& frame) {
   if (core.status == SpotStatus::kNoSpot || core.status == SpotStatus::kOnBorder) return m;
   const int t = template_.cols / 2;
   const int r = t + params_.search_half_px;
-  const int u = core.peak.u, v = core.peak.v;
-  if (u - r < 0 || v - r < 0 || u + r >= frame.image.cols || v + r >= frame.image.rows) {
-    m.status = SpotStatus::kOnBorder;
-    return m;
-  }
+  int u = core.peak.u, v = core.peak.v;
   thread_local cv::Mat roi32, response;
-  frame.image(cv::Rect(u - r, v - r, 2 * r + 1, 2 * r + 1)).convertTo(roi32, CV_32F);
-  cv::matchTemplate(roi32, template_, response, cv::TM_CCOEFF_NORMED);
   double best = 0.0;
   cv::Point at;
-  cv::minMaxLoc(response, nullptr, &best, nullptr, &at);
+  // a maximum on the edge of the search region: recentre there (a flat or
+  // ring-shaped spot's brightest pixel can sit far from its centre), 3 times
+  bool inside = false;
+  for (int attempt = 0; attempt < 4 && !inside; ++attempt) {
+    if (u - r < 0 || v - r < 0 || u + r >= frame.image.cols || v + r >= frame.image.rows) {
+      m.status = SpotStatus::kOnBorder;
+      return m;
+    }
+    frame.image(cv::Rect(u - r, v - r, 2 * r + 1, 2 * r + 1)).convertTo(roi32, CV_32F);
+    cv::matchTemplate(roi32, template_, response, cv::TM_CCOEFF_NORMED);
+    cv::minMaxLoc(response, nullptr, &best, nullptr, &at);
+    inside = at.x > 0 && at.y > 0 && at.x + 1 < response.cols && at.y + 1 < response.rows;
+    if (!inside) {
+      u += at.x - params_.search_half_px;
+      v += at.y - params_.search_half_px;
+    }
+  }
+  if (!inside) {
+    m.status = SpotStatus::kNoSpot;  // no correlation peak to localise
+    return m;
+  }
   if (!(best >= params_.min_correlation)) {
     m.status = SpotStatus::kNoSpot;  // nothing spot-shaped here
     return m;
@@ -127,13 +141,8 @@ SpotMeasurement CorrelationDetector::Detect(const ImageFrame& frame) {
     const double den = l - 2.0 * c + rr;
     return den < 0.0 ? std::clamp(0.5 * (l - rr) / den, -0.5, 0.5) : 0.0;
   };
-  double du = 0.0, dv = 0.0;
-  if (at.x > 0 && at.x + 1 < response.cols) {
-    du = refine(response.at<float>(at.y, at.x - 1), best, response.at<float>(at.y, at.x + 1));
-  }
-  if (at.y > 0 && at.y + 1 < response.rows) {
-    dv = refine(response.at<float>(at.y - 1, at.x), best, response.at<float>(at.y + 1, at.x));
-  }
+  const double du = refine(response.at<float>(at.y, at.x - 1), best, response.at<float>(at.y, at.x + 1));
+  const double dv = refine(response.at<float>(at.y - 1, at.x), best, response.at<float>(at.y + 1, at.x));
   // response (0,0) puts the template centre at roi (t, t) = image (u - r + t, v - r + t)
   m.u_px = u - params_.search_half_px + at.x + du;
   m.v_px = v - params_.search_half_px + at.y + dv;

@@ -50,13 +50,18 @@ SpotMeasurement VpDot2Detector::Detect(const ImageFrame& frame) {
     return m;
   }
   const cv::Mat& img = frame.image;
+  // vpDot2 keeps the pixels within a grey-level window around its dot's mean
+  // grey (lower edge 255 (g - (1 - precision))^1.5 at g = grey/255, gamma 1.5);
+  // an 8-bit frame where that edge clears the background is wrapped as it is,
+  // without a copy; otherwise (16-bit, a pedestal, a dim spot) the background
+  // goes to 0 and the peak to 255 in one reused buffer
+  const double bg = core.bg.level_adu;
+  const double mean_grey = (bg + 0.6 * (core.max_adu - bg)) / 255.0;
+  const double lower = 255.0 * std::pow(std::max(0.0, mean_grey - (1.0 - params_.gray_level_precision)), 1.5);
   unsigned char* data = nullptr;
-  if (img.depth() == CV_8U && img.isContinuous() && params_.offset_adu == 0.0) {
+  if (img.depth() == CV_8U && img.isContinuous() && lower > bg + params_.detect_sigmas * core.bg.noise_adu) {
     data = const_cast<unsigned char*>(img.ptr<unsigned char>(0));  // vpDot2 only reads
   } else {
-    // 16-bit (or an 8-bit frame with a pedestal): background to 0, peak to 255,
-    // into one reused buffer, so vpDot2's grey-level window sits on the spot
-    const double bg = core.bg.level_adu;
     const double alpha = 255.0 / std::max(core.max_adu - bg, 1.0);
     img.convertTo(impl_->buf8, CV_8U, alpha, -bg * alpha);
     data = impl_->buf8.ptr<unsigned char>(0);
