@@ -1,7 +1,8 @@
 // Spot detectors: microseconds per 128x128 frame for every detector in the
 // factory (standard spot: sigma 1.5 px, 1000 e-, 10 e-/px, 2 e- read noise,
-// 16-bit, offset 100 ADU), and gauss-mle fits per second per core on an
-// 11 x 11 (2*3 sigma + 1) window.
+// 16-bit, offset 100 ADU, drifting along a closed path of 100 frames), and
+// gauss-mle fits per second per core on an 11 x 11 (2*3 sigma + 1) window.
+// Read the CPU column: with other jobs on the machine, wall time inflates.
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
 
@@ -22,16 +23,17 @@ std::vector<bv::ImageFrame> Frames(int n) {
   beamguide::Rng rng(7);
   std::vector<bv::ImageFrame> frames;
   for (int i = 0; i < n; ++i) {
+    // the spot drifts smoothly (< 0.5 px per frame), as in the closed loop
     bv::testing::SpotSpec s;
-    s.u_px = 60.0 + rng.Uniform(0.0, 8.0);
-    s.v_px = 60.0 + rng.Uniform(0.0, 8.0);
+    s.u_px = 64.0 + 6.0 * std::sin(2.0 * M_PI * i / n);
+    s.v_px = 64.0 + 4.0 * std::cos(2.0 * M_PI * i / n);
     frames.push_back(bv::testing::RenderFrame(bv::testing::FrameSpec{}, {s}, rng));
   }
   return frames;
 }
 
 void BM_Detector(benchmark::State& state, const std::string& name) {
-  static const std::vector<bv::ImageFrame> frames = Frames(64);
+  static const std::vector<bv::ImageFrame> frames = Frames(100);
   YAML::Node cfg;
   cfg["offset_adu"] = 100.0;
   const bv::CameraModel camera{bv::CameraModel::Params{}};

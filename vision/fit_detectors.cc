@@ -169,10 +169,16 @@ namespace {
 void FrameBackground(const cv::Mat& img, const DetectionParams& params, double& level, double& noise) {
   thread_local std::vector<double> sample;
   sample.clear();
-  const int stride = std::max(1, std::min(img.cols, img.rows) / 64);
-  for (int y = 0; y < img.rows; y += stride) {
-    for (int x = (y / stride) % 2; x < img.cols; x += stride) {
-      sample.push_back(img.depth() == CV_8U ? img.at<std::uint8_t>(y, x) : img.at<std::uint16_t>(y, x));
+  // ~1000 pixels on a staggered grid: a spot covers a few of them at most
+  const int stride = std::max(1, static_cast<int>(std::sqrt(double(img.cols) * img.rows / 1000.0)));
+  for (int y = stride / 2; y < img.rows; y += stride) {
+    const int x0 = ((y / stride) % 2) * (stride / 2);
+    if (img.depth() == CV_8U) {
+      const std::uint8_t* p = img.ptr<std::uint8_t>(y);
+      for (int x = x0; x < img.cols; x += stride) sample.push_back(p[x]);
+    } else {
+      const std::uint16_t* p = img.ptr<std::uint16_t>(y);
+      for (int x = x0; x < img.cols; x += stride) sample.push_back(p[x]);
     }
   }
   const auto mid = sample.begin() + static_cast<long>(sample.size() / 2);

@@ -56,8 +56,10 @@ SpotMeasurement VpDot2Detector::Detect(const ImageFrame& frame) {
   // without a copy; otherwise (16-bit, a pedestal, a dim spot) the background
   // goes to 0 and the peak to 255 in one reused buffer
   const double bg = core.bg.level_adu;
-  const double mean_grey = (bg + 0.6 * (core.max_adu - bg)) / 255.0;
-  const double lower = 255.0 * std::pow(std::max(0.0, mean_grey - (1.0 - params_.gray_level_precision)), 1.5);
+  auto lower_of = [&](double peak) {
+    return 255.0 * std::pow(std::max(0.0, peak / 255.0 - (1.0 - params_.gray_level_precision)), 1.5);
+  };
+  double lower = lower_of(core.max_adu);
   unsigned char* data = nullptr;
   if (img.depth() == CV_8U && img.isContinuous() && lower > bg + params_.detect_sigmas * core.bg.noise_adu) {
     data = const_cast<unsigned char*>(img.ptr<unsigned char>(0));  // vpDot2 only reads
@@ -65,6 +67,7 @@ SpotMeasurement VpDot2Detector::Detect(const ImageFrame& frame) {
     const double alpha = 255.0 / std::max(core.max_adu - bg, 1.0);
     img.convertTo(impl_->buf8, CV_8U, alpha, -bg * alpha);
     data = impl_->buf8.ptr<unsigned char>(0);
+    lower = lower_of(255.0);
   }
   if (impl_->image.bitmap != data || impl_->image.getWidth() != unsigned(img.cols) ||
       impl_->image.getHeight() != unsigned(img.rows)) {
@@ -79,6 +82,10 @@ SpotMeasurement VpDot2Detector::Detect(const ImageFrame& frame) {
   bool ok = false;
   if (impl_->dot) {
     try {
+      // vpDot2 re-derives its grey window from the dot's mean grey after each
+      // track, which lets it leak into the background noise: pin it per frame
+      impl_->dot->setGrayLevelMin(static_cast<unsigned int>(lower));
+      impl_->dot->setGrayLevelMax(255);
       impl_->dot->track(I);
       cog = impl_->dot->getCog();
       ok = std::hypot(cog.get_u() - core.u_px, cog.get_v() - core.v_px) <= agree_px;

@@ -239,7 +239,10 @@ TEST(SpotDetectors, SpotAmongHotPixels) {
         if (std::hypot(x - s.u_px, y - s.v_px) > 10.0) f.image.at<std::uint16_t>(y, x) = 4000;
       }
       const SpotMeasurement m = det->Detect(f);
-      if (m.found() && std::hypot(m.u_px - s.u_px, m.v_px - s.v_px) < 0.6) ++ok;
+      // 0.6 px is > 5 rms for the grey-level estimators; the binary ones
+      // (0.17 px rms per axis) get 0.8 px
+      const double tol = (name == "vpdot2" || name == "moments-binary") ? 0.8 : 0.6;
+      if (m.found() && std::hypot(m.u_px - s.u_px, m.v_px - s.v_px) < tol) ++ok;
       else ADD_FAILURE() << name << " " << ToString(m.status) << " " << m.u_px - s.u_px << " " << m.v_px - s.v_px;
     }
     EXPECT_EQ(ok, 40) << name;
