@@ -22,7 +22,10 @@
 //   motor side:  J_m thdd_m = u - tau_g - f_m,  u = sat(Kp (w_ref - thd_m) + Ki integral, torque_limit)
 //   transmission: tau_g = k_g e + c_g (thd_m - qd) while in contact, e the twist beyond the
 //                 backlash dead band (+-backlash/2); zero in the gap (never pulls)
-//   link side:   joint torque tau_g - f_l(qd) on the Bullet joint
+//   link side:   joint torque tau_g - f_l(qd) on the Bullet joint, with the output-bearing
+//                friction f_l = link_friction_n_m * clamp(qd / link_friction_smoothing_rad_s, -1, 1)
+//                (Coulomb, regularised to viscous below the smoothing speed so that the explicit
+//                step stays stable; it is what stops the link somewhere inside the dead band)
 // The motor side is integrated by this class (its Coulomb friction f_m with
 // exact stick-slip); the link side is Bullet's. Encoders read the motor side,
 // so joint feedback cannot see the backlash. The rotor's inertial reaction on
@@ -37,6 +40,18 @@
 // torque computed here each step. The constructor refuses a step that the
 // linearised plant (modes, gear contact, velocity loop, damping) cannot
 // integrate stably with a 10% margin.
+//
+// The backlash contact is a penalty spring evaluated at the step start: with
+// gear_damping_ratio = 0 its impacts gain energy (a few % per second at the
+// default step); with the presets' 0.2 they dissipate (tested).
+//
+// Presets (Params::Preset): both have L1 = 0.30 m, L2 = 0.75 m, link 1 4 kg +
+// 3 kg elbow, link 2 2 kg beam + 1 kg hub, step 0.2 ms, zeta = 0.04, q0 = (0, 90 deg),
+// joint 1: J_m 0.3 kg m^2, 150 N m, no backlash, no encoder; joint 2: J_m 0.08 kg m^2,
+// 60 N m, Kp 150 N m s/rad, Ki 3000 N m/rad, gear 1e5 N m/rad, backlash 0.05 deg,
+// 512-count encoder.
+//   koren1987:       6 Hz, 8.333 N/mm (5 N -> 0.6 mm), 4 segments  -> tip mass 5.38 kg
+//   koren1987-rigid: 20 Hz, 92.59 N/mm (same masses), 2 segments   -> tip mass 5.39 kg
 //
 // Manufacturing tolerances: the plant's true link lengths, joint zero offsets
 // and link-2 mounting angle differ from the nominal control::TwoLinkGeometry by
