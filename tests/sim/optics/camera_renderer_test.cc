@@ -114,8 +114,8 @@ TEST(CameraRenderer, NoiseMatchesShotReadAndBackgroundModel) {
   // compared with the model: mean_adu = lambda / g + black,
   // var_adu = (lambda + read^2) / g^2 + 1/12 (rounding), lambda = signal +
   // ambient + dark. Tolerances: the RMS of the mean z-scores within [0.8, 1.2],
-  // every |z| < 5, and the variance ratios average to 1 within 3 % (each
-  // ratio's standard error is sqrt(2 / N) = 4.5 %).
+  // every |z| < 5, and the variance ratios average to 1 within 1 % (each
+  // ratio's standard error is sqrt(2 / N) = 4.5 %, their mean's about 0.2 %).
   CameraRenderer::Params p;
   p.hot_pixel_fraction = 0.0;
   p.beam_power_w = 0.5e-3;  // peak well below full well
@@ -160,7 +160,7 @@ TEST(CameraRenderer, NoiseMatchesShotReadAndBackgroundModel) {
   EXPECT_GT(z_rms, 0.8);
   EXPECT_LT(z_rms, 1.2);
   EXPECT_LT(zmax, 5.0);
-  EXPECT_NEAR(ratio, 1.0, 0.03);
+  EXPECT_NEAR(ratio, 1.0, 0.01);
 }
 
 TEST(CameraRenderer, RowNoiseOffsetsWholeRows) {
@@ -261,7 +261,7 @@ TEST(CameraRenderer, SameSeedSameBytes) {
 
 TEST(CameraRenderer, RenderIntoDoesNotOverwriteAFrameSomeoneHolds) {
   const CameraRenderer cam(CameraRenderer::Params{});
-  Rng rng(1);
+  Rng rng(2026);
   CameraRender r;
   cam.RenderInto(Hit(0, 0), Hit(0, 0), 0, 0, rng, r);
   const cv::Mat kept = r.frame.image;  // shared
