@@ -261,7 +261,7 @@ TEST(CameraRenderer, SameSeedSameBytes) {
 
 TEST(CameraRenderer, RenderIntoDoesNotOverwriteAFrameSomeoneHolds) {
   const CameraRenderer cam(CameraRenderer::Params{});
-  Rng rng(2026);
+  Rng rng(1);
   CameraRender r;
   cam.RenderInto(Hit(0, 0), Hit(0, 0), 0, 0, rng, r);
   const cv::Mat kept = r.frame.image;  // shared
