@@ -289,6 +289,32 @@ TEST(ArmPlant, ConstantLoadUnderJointControlAddsBacklashAndGearToTheLinkDeflecti
   EXPECT_NEAR(dev, expect, 0.03e-3);
 }
 
+TEST(ArmPlant, TheLargestAcceptedStepStaysBounded) {
+  // the linear stability analysis is what the constructor trusts: at its limit
+  // (10% below the computed instability) a hard-hit, servo-held arm stays bounded
+  Params p = Koren();
+  const ArmPlant::Derived d = ArmPlant::Analyse(p);
+  std::printf("step limit %.4e s, stiffest mode %.1f Hz\n", d.step_limit_s, d.stiffest_mode_hz);
+  EXPECT_GT(d.step_limit_s, p.step_s);  // the default is accepted
+  p.step_s = d.step_limit_s;
+  ArmPlant plant(p);
+  plant.ApplyTipImpulse(Eigen::Vector2d(0.0, 1.0), ForceFrame::kTool);
+  plant.Step();
+  const double e0 = plant.ComputeEnergy().total_j;
+  double e_max = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    plant.SetJointSpeedReference(0.0, 0.0);
+    plant.Step();
+    e_max = std::max(e_max, plant.ComputeEnergy().total_j);
+  }
+  EXPECT_TRUE(std::isfinite(e_max));
+  EXPECT_LT(e_max, 1.5 * e0);
+  EXPECT_LT(plant.ComputeEnergy().total_j, e0);
+  // and just past it the constructor refuses
+  p.step_s = d.step_limit_s * 1.01;
+  EXPECT_THROW(ArmPlant refused(p), ConfigError);
+}
+
 TEST(ArmPlant, SameInputsGiveTheSameTrajectoryBitForBit) {
   auto run = [](std::vector<double>* out) {
     ArmPlant plant(Koren());
