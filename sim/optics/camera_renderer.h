@@ -20,7 +20,9 @@
 //    drawn once from the fixed-pattern seed) with a high dark current;
 //    optional row noise (a Gaussian offset per row and frame, added in ADU
 //    with dithered rounding so that its mean and variance hold); an
-//    optional dimmer second "reflection" spot at a fixed offset on D;
+//    optional dimmer second "reflection" spot (a ghost from a cover glass:
+//    larger by reflection_diameter_scale, axis-aligned, at a fixed offset on
+//    D, moving with the main spot; not part of the ground truth);
 //  - cheap background: pixels without signal take their ADU value from a
 //    table of the exact background ADU distribution (Poisson (x) normal,
 //    then quantised) drawn with 16 random bits each; pixels with signal go
