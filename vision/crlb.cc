@@ -58,6 +58,34 @@ double PixelFisherInformation(double mean_e, double read_noise_e, CrlbNoise nois
   return info * hx;
 }
 
+namespace {
+
+// J(mu) (mu + rn^2) is smooth in log mu: the exact information is tabulated
+// once per read noise on 481 log-spaced means (1e-2 .. 1e4, 80 per decade) and
+// interpolated (error < 1e-5), so a bound costs microseconds, not milliseconds.
+double TabulatedInformation(double mu, double rn) {
+  constexpr int kPerDecade = 80;
+  constexpr double kLo = -2.0, kHi = 4.0;
+  constexpr int kN = static_cast<int>((kHi - kLo) * kPerDecade) + 1;
+  thread_local double table_rn = -1.0;
+  thread_local std::vector<double> ratio;
+  if (!(mu > 1e-2 && mu < 1e4) || rn < 0.3) return PixelFisherInformation(mu, rn, CrlbNoise::kExact);
+  if (table_rn != rn) {
+    ratio.resize(kN);
+    for (int i = 0; i < kN; ++i) {
+      const double m = std::pow(10.0, kLo + double(i) / kPerDecade);
+      ratio[size_t(i)] = PixelFisherInformation(m, rn, CrlbNoise::kExact) * (m + rn * rn);
+    }
+    table_rn = rn;
+  }
+  const double x = (std::log10(mu) - kLo) * kPerDecade;
+  const int i = std::min(kN - 2, static_cast<int>(x));
+  const double f = x - i;
+  return ((1.0 - f) * ratio[size_t(i)] + f * ratio[size_t(i + 1)]) / (mu + rn * rn);
+}
+
+}  // namespace
+
 CrlbResult PixelGaussianCrlb(const CrlbSpot& s, CrlbNoise noise) {
   RequireFinite(s.u_px, "crlb.u_px");
   RequireFinite(s.v_px, "crlb.v_px");
@@ -88,7 +116,9 @@ CrlbResult PixelGaussianCrlb(const CrlbSpot& s, CrlbNoise noise) {
       const double mu = s.background_e + s.signal_e * ex[size_t(x)] * ey[size_t(y)];
       Eigen::Vector4d g(s.signal_e * dex[size_t(x)] * ey[size_t(y)], s.signal_e * ex[size_t(x)] * dey[size_t(y)],
                         ex[size_t(x)] * ey[size_t(y)], 1.0);
-      fisher += PixelFisherInformation(mu, s.read_noise_e, noise) * g * g.transpose();
+      const double j = noise == CrlbNoise::kExact ? TabulatedInformation(mu, s.read_noise_e)
+                                                  : PixelFisherInformation(mu, s.read_noise_e, noise);
+      fisher += j * g * g.transpose();
     }
   }
   const Eigen::Matrix4d cov = fisher.inverse();

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Dense>
+
 #include "common/errors.h"
 #include "vision/crlb.h"
 
@@ -23,6 +25,29 @@ TEST(Crlb, PixelInformationLimits) {
   }
   // a tiny read noise next to the exact Poisson value (convergence of the integral)
   EXPECT_NEAR(PixelFisherInformation(10.0, 0.35) * 10.0, 1.0, 0.02);
+}
+
+TEST(Crlb, TabulatedBoundMatchesDirect) {
+  // the bound interpolates a table of the exact J(mu); compare with a direct sum
+  CrlbSpot s;
+  s.u_px = 30.37;
+  s.v_px = 30.81;
+  const double tab = PixelGaussianCrlb(s).sd_u_px;
+  const int cu = 30, cv = 31;
+  Eigen::Matrix4d f = Eigen::Matrix4d::Zero();
+  const double k = 1.0 / (std::sqrt(2.0) * s.sigma_px), pdf = 1.0 / (std::sqrt(2.0 * M_PI) * s.sigma_px);
+  for (int y = cv - 5; y <= cv + 5; ++y) {
+    for (int x = cu - 5; x <= cu + 5; ++x) {
+      auto e = [&](double c, double m) { return 0.5 * (std::erf((c + 0.5 - m) * k) - std::erf((c - 0.5 - m) * k)); };
+      auto d = [&](double c, double m) {
+        return -pdf * (std::exp(-(c + 0.5 - m) * (c + 0.5 - m) * k * k) - std::exp(-(c - 0.5 - m) * (c - 0.5 - m) * k * k));
+      };
+      const double ex = e(x, s.u_px), ey = e(y, s.v_px);
+      const Eigen::Vector4d g(s.signal_e * d(x, s.u_px) * ey, s.signal_e * ex * d(y, s.v_px), ex * ey, 1.0);
+      f += PixelFisherInformation(s.background_e + s.signal_e * ex * ey, s.read_noise_e) * g * g.transpose();
+    }
+  }
+  EXPECT_NEAR(tab / std::sqrt(f.inverse()(0, 0)), 1.0, 1e-4);
 }
 
 TEST(Crlb, StandardCaseAgainstApproximations) {

@@ -351,6 +351,33 @@ TEST(SpotDetectors, BadInput) {
   }
 }
 
+// Tracking accuracy (no Reset between frames): the closed loop's use. The
+// spot drifts along a closed path at up to 0.5 px per frame; every detector,
+// with its state kept, stays within its stated bound (as in AccuracyAgainstCrlb).
+TEST(SpotDetectors, TrackingAccuracy) {
+  const std::map<std::string, double> bound = {
+      {"gauss-mle", 1.10},     {"cog", 1.35},          {"cog-threshold", 1.25}, {"iwcog", 1.25},
+      {"moments-binary", 2.65}, {"correlation", 1.20}, {"blob", 1.35},          {"vpdot2", 2.6}};
+  const double crlb = 0.0724;  // exact bound of the standard case, phase-averaged
+  Rng rng(29);
+  FrameSpec fs;
+  for (const auto& name : SpotDetectorNames()) {
+    auto det = Make(name);
+    AccuracyStats stats;
+    for (int k = 0; k < 400; ++k) {
+      SpotSpec s;
+      s.u_px = 64.0 + 20.0 * std::sin(2.0 * M_PI * k / 400.0);
+      s.v_px = 64.0 + 12.0 * std::cos(2.0 * M_PI * k / 400.0);
+      stats.Add(det->Detect(RenderFrame(fs, {s}, rng)), TruthOf(s), 0.0, crlb, crlb);
+    }
+    const auto sum = stats.summary();
+    std::printf("tracking %-15s %s\n", name.c_str(), sum.ToString().c_str());
+    EXPECT_EQ(sum.false_detections, 0) << name;
+    EXPECT_GE(sum.detection_rate, 0.995) << name;
+    EXPECT_LE(sum.rmse_over_crlb, bound.at(name)) << name;
+  }
+}
+
 // vpdot2 as a tracker: it follows a moving spot, reports the beam off as no
 // spot (dropping its tracker), and re-seeds when the spot comes back elsewhere.
 TEST(VpDot2Detector, LossAndReacquisition) {
