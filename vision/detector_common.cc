@@ -71,6 +71,25 @@ inline T RowMax(const T* p, const T* q, int a, int b) {
   return best;
 }
 
+// The 16-bit scan over every stride-th row is the hot loop of every detector:
+// built for AVX2 as well, picked at load time where the CPU has it (GCC
+// function multi-versioning). out[r] = RowMax of row r for the scanned rows.
+__attribute__((target_clones("avx2", "default"))) void ScanRows16(const unsigned char* data, std::size_t step,
+                                                                  int rows, int cols, int stride,
+                                                                  std::uint16_t* out) {
+  for (int r = 0; r < rows; r += stride) {
+    const std::uint16_t* p = reinterpret_cast<const std::uint16_t*>(data + step * std::size_t(r));
+    const std::uint16_t* q = reinterpret_cast<const std::uint16_t*>(data + step * std::size_t(r + 1 < rows ? r + 1 : r - 1));
+    std::uint16_t best = 0;
+    for (int x = 0; x + 1 < cols; ++x) {
+      std::uint16_t m = p[x] < p[x + 1] ? p[x] : p[x + 1];
+      m = m < q[x] ? m : q[x];
+      best = best > m ? best : m;
+    }
+    out[r] = best;
+  }
+}
+
 template <class T>
 inline int RowArgMax(const T* p, const T* q, int a, int b, T value) {
   for (int x = a; x < b; ++x) {
@@ -95,12 +114,26 @@ Peak FindPeakT(const cv::Mat& m, int stride, std::vector<double>* row_scores) {
   // reduction the compiler vectorises; a spot of sigma >= 1 px spans rows
   int best_row = 0;
   T best = 0;
-  for (int r = 0; r < h; r += stride) {
-    const T rb = RowMax(m.ptr<T>(r), NextRow<T>(m, r), 0, w - 1);
-    if (row_scores) (*row_scores)[static_cast<size_t>(r)] = rb;
-    if (rb > best) {
-      best = rb;
-      best_row = r;
+  if constexpr (sizeof(T) == 2) {
+    thread_local std::vector<std::uint16_t> scan;
+    scan.resize(static_cast<size_t>(h));
+    ScanRows16(m.data, m.step[0], h, w, stride, scan.data());
+    for (int r = 0; r < h; r += stride) {
+      const T rb = scan[static_cast<size_t>(r)];
+      if (row_scores) (*row_scores)[static_cast<size_t>(r)] = rb;
+      if (rb > best) {
+        best = rb;
+        best_row = r;
+      }
+    }
+  } else {
+    for (int r = 0; r < h; r += stride) {
+      const T rb = RowMax(m.ptr<T>(r), NextRow<T>(m, r), 0, w - 1);
+      if (row_scores) (*row_scores)[static_cast<size_t>(r)] = rb;
+      if (rb > best) {
+        best = rb;
+        best_row = r;
+      }
     }
   }
   // the skipped rows next to the best one
