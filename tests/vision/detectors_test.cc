@@ -348,6 +348,25 @@ TEST(SpotDetectors, BadInput) {
     ImageFrame flt;
     flt.image = cv::Mat(64, 64, CV_32F, cv::Scalar(1.0));
     EXPECT_THROW(det->Detect(flt), InputError) << name;
+    ImageFrame line;
+    line.image = cv::Mat(1, 64, CV_8U, cv::Scalar(9));
+    EXPECT_THROW(det->Detect(line), InputError) << name;
+    // tiny, thin, saturated-flat and strided (ROI) frames: a status, never a crash
+    for (const cv::Mat& img : {cv::Mat(3, 3, CV_16U, cv::Scalar(500)), cv::Mat(5, 200, CV_8U, cv::Scalar(3)),
+                               cv::Mat(64, 64, CV_16U, cv::Scalar(65535)), cv::Mat(64, 64, CV_8U, cv::Scalar(0))}) {
+      ImageFrame f;
+      f.image = img.clone();
+      if (img.cols == 3) f.image.at<std::uint16_t>(1, 1) = 4000;
+      EXPECT_NO_THROW(det->Detect(f)) << name << " " << img.cols << "x" << img.rows;
+      EXPECT_FALSE(det->Detect(f).found()) << name << " " << img.cols << "x" << img.rows;
+    }
+    Rng rng(31);
+    const ImageFrame big = RenderFrame(FrameSpec{}, {SpotSpec{}}, rng);
+    ImageFrame roi;
+    roi.image = big.image(cv::Rect(30, 30, 70, 70));  // not continuous
+    const SpotMeasurement m = MakeSpotDetector(name, SensorConfig(), Camera())->Detect(roi);
+    EXPECT_TRUE(m.found()) << name << " on a strided view: " << ToString(m.status);
+    EXPECT_NEAR(m.u_px, SpotSpec{}.u_px - 30.0, 0.6) << name;
   }
 }
 
