@@ -1,6 +1,7 @@
 #include "common/config_reader.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -41,17 +42,38 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
     keys.push_back(k);
   }
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  // a numeric key indexes into a list: disturbances.0.time_s
+  auto index_of = [&](const YAML::Node& node, const std::string& key) -> long {
+    if (!node.IsSequence()) return -1;
+    char* end = nullptr;
+    const long i = std::strtol(key.c_str(), &end, 10);
+    if (*end != '\0' || i < 0 || static_cast<size_t>(i) >= node.size()) {
+      throw ConfigError("--set " + assignment + ": '" + key + "' is not an index of that list (size " +
+                        std::to_string(node.size()) + ")");
+    }
+    return i;
+  };
   std::vector<YAML::Node> chain{root};
   for (size_t i = 0; i + 1 < keys.size(); ++i) {
+    const long index = index_of(chain.back(), keys[i]);
+    if (index >= 0) {
+      chain.push_back(chain.back()[index]);
+      continue;
+    }
     YAML::Node next = chain.back()[keys[i]];
     if (!next || next.IsNull()) {
       chain.back()[keys[i]] = YAML::Node(YAML::NodeType::Map);
       next = chain.back()[keys[i]];
     }
-    if (!next.IsMap()) throw ConfigError("--set " + assignment + ": " + keys[i] + " is not a map");
+    if (!next.IsMap() && !next.IsSequence()) throw ConfigError("--set " + assignment + ": " + keys[i] + " is not a map or a list");
     chain.push_back(next);
   }
-  chain.back()[keys.back()] = parsed;
+  const long last = index_of(chain.back(), keys.back());
+  if (last >= 0) {
+    chain.back()[last] = parsed;
+  } else {
+    chain.back()[keys.back()] = parsed;
+  }
 }
 
 ParamsLoader::ParamsLoader(const YAML::Node& node, std::string where)

@@ -20,22 +20,35 @@ void EndpointFollower::Params::Validate() const {
   RequirePositive(deflection_highpass_hz, "follower.deflection_highpass_hz");
   RequirePositive(deflection_lowpass_hz, "follower.deflection_lowpass_hz");
   RequireNonNegative(hub_lag_s, "follower.hub_lag_s");
+  if (deflection_estimator != "bandpass" && deflection_estimator != "hub-model") {
+    throw ConfigError("follower.deflection_estimator must be bandpass or hub-model (got '" + deflection_estimator + "')");
+  }
+  RequireInRange(mode_hz, 1e-3, 0.45 / period_s, "follower.mode_hz");
+  RequirePositive(bandpass_q, "follower.bandpass_q");
+  RequireNonNegative(backlash_model_m, "follower.backlash_model_m");
   limits.Validate();
   singularity.Validate();
 }
 
 EndpointFollower::EndpointFollower(const Params& params)
-    : params_(params), encoder2_((params.Validate(), params.encoder2)), table_(params.encoder2.counts_per_rev) {}
+    : params_(params), encoder2_((params.Validate(), params.encoder2)), table_(params.encoder2.counts_per_rev) {
+  Reset();
+}
 
 void EndpointFollower::Reset() {
   integral_m_.setZero();
   previous_qd_.setZero();
   hub_velocity_model_.setZero();
   hub_minus_beam_m_.setZero();
-  raw_previous_.setZero();
-  highpassed_.setZero();
+  motor_side_m_.setZero();
+  link_side_m_.setZero();
+  beam_m_.setZero();
+  highpass_x_ = Biquad::HighPass(params_.deflection_highpass_hz, M_SQRT1_2, params_.period_s);
+  highpass_y_ = highpass_x_;
   deflection_.setZero();
   estimator_started_ = false;
+  bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, params_.period_s);
+  bandpass_y_ = bandpass_x_;
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {
@@ -51,17 +64,19 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
 
   // deflection estimate d_hat = LP(HP(integral(v_beam - v_hub) - e)), see the header
   const Eigen::Vector2d g(p.damping_gain_x_per_s, p.damping_gain_y_per_s);
-  if (in.offset_valid) {
-    const Eigen::Vector2d raw = -hub_minus_beam_m_ - e;
+  if (in.offset_valid && p.deflection_estimator == "bandpass") {
+    deflection_ = {-bandpass_x_.Step(e.x()), -bandpass_y_.Step(e.y())};
+  } else if (in.offset_valid) {
+    Eigen::Vector2d raw = -hub_minus_beam_m_ - e;
     if (!estimator_started_) {
-      raw_previous_ = raw;
+      // start the integral so that the first raw sample is zero (no step into the filter)
+      beam_m_ = e;  // so that link_side - beam = -e at the start
+      raw.setZero();
       estimator_started_ = true;
     }
-    const double a_hp = 1.0 / (1.0 + 2.0 * M_PI * p.deflection_highpass_hz * p.period_s);
-    highpassed_ = a_hp * (highpassed_ + raw - raw_previous_);
-    raw_previous_ = raw;
+    const Eigen::Vector2d highpassed(highpass_x_.Step(raw.x()), highpass_y_.Step(raw.y()));
     const double b_lp = 1.0 - std::exp(-2.0 * M_PI * p.deflection_lowpass_hz * p.period_s);
-    deflection_ += b_lp * (highpassed_ - deflection_);
+    deflection_ += b_lp * (highpassed - deflection_);
   }
   out.deflection_T_m = deflection_;
   out.v_T_m_s += g.cwiseProduct(deflection_);
@@ -103,7 +118,13 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
                                     p.geometry.link2_length_m * out.qd_ref_rad_s[1]);
   const double b_hub = p.hub_lag_s > 0.0 ? 1.0 - std::exp(-p.period_s / p.hub_lag_s) : 1.0;
   hub_velocity_model_ += b_hub * (v_cmd_T - hub_velocity_model_);
-  hub_minus_beam_m_ += (hub_velocity_model_ - in.beam_velocity_T_m_s) * p.period_s;
+  motor_side_m_ += hub_velocity_model_ * p.period_s;
+  const double half_play = 0.5 * p.backlash_model_m;
+  for (int i = 0; i < 2; ++i) {  // play operator: the link moves only when pushed at an edge
+    link_side_m_[i] = std::clamp(link_side_m_[i], motor_side_m_[i] - half_play, motor_side_m_[i] + half_play);
+  }
+  beam_m_ += in.beam_velocity_T_m_s * p.period_s;
+  hub_minus_beam_m_ = link_side_m_ - beam_m_;
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {

@@ -39,7 +39,24 @@ JointFeedbackController::Output JointFeedbackController::MoveTo(const Eigen::Vec
   const double speed = std::min({p.kp_world_per_s * out.distance_m, p.max_tool_speed_m_s,
                                  std::sqrt(2.0 * p.max_tool_accel_m_s2 * out.distance_m)});
   out.v_W_m_s = out.distance_m > 0.0 ? Eigen::Vector2d(error * (speed / out.distance_m)) : Eigen::Vector2d::Zero();
+  return Resolve(out, q_meas);
+}
 
+JointFeedbackController::Output JointFeedbackController::Track(const Eigen::Vector2d& p_ref_W,
+                                                               const Eigen::Vector2d& v_ref_W,
+                                                               const Eigen::Vector2d& q_meas) {
+  const Params& p = params_;
+  Output out;
+  const Eigen::Vector2d error = p_ref_W - ForwardKinematics(p.geometry, q_meas);
+  out.distance_m = error.norm();
+  Eigen::Vector2d correction = p.kp_world_per_s * error;
+  if (correction.norm() > p.max_tool_speed_m_s) correction *= p.max_tool_speed_m_s / correction.norm();
+  out.v_W_m_s = v_ref_W + correction;
+  return Resolve(out, q_meas);
+}
+
+JointFeedbackController::Output JointFeedbackController::Resolve(Output out, const Eigen::Vector2d& q_meas) {
+  const Params& p = params_;
   Eigen::Vector2d qd;
   const double lambda2 = DampingSquared(p.singularity, std::sin(q_meas[1]));
   if (lambda2 == 0.0) {

@@ -55,12 +55,16 @@ class JointFeedbackController {
   explicit JointFeedbackController(const Params& params);
 
   Output MoveTo(const Eigen::Vector2d& target_W, const Eigen::Vector2d& q_meas);
+  // Follows a moving set-point: v_W = v_ref + clamp(k_p (p_ref - FK(q))), then Eq. (2).
+  // The conventional robot running its programmed path on joint feedback.
+  Output Track(const Eigen::Vector2d& p_ref_W, const Eigen::Vector2d& v_ref_W, const Eigen::Vector2d& q_meas);
   Output Hold(const Eigen::Vector2d& q_ref, const Eigen::Vector2d& q_meas);
   void SetPreviousOutput(const Eigen::Vector2d& qd_rad_s) { previous_qd_ = qd_rad_s; }
   const Params& params() const { return params_; }
 
  private:
   Output Limit(Output out, const Eigen::Vector2d& qd);
+  Output Resolve(Output out, const Eigen::Vector2d& q_meas);
 
   Params params_;
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();

@@ -1,0 +1,69 @@
+// `beamguide run SCENARIO.yaml --out DIR`: one closed-loop run, its run folder
+// (DESIGN.md section 7), and the key metrics on stdout.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "sim/loop/closed_loop.h"
+#include "sim/loop/run_folder.h"
+#include "sim/loop/run_metrics.h"
+#include "sim/loop/scenario.h"
+
+namespace beamguide::apps {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> overrides;
+  bool no_plots = false;
+  bool quiet = false;
+};
+
+void PrintMetric(const char* name, double value, const char* unit) {
+  if (std::isfinite(value)) std::printf("  %-26s %10.4f %s\n", name, value, unit);
+}
+
+int Run(const RunOptions& o) {
+  const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  auto progress = [&](double f) {
+    if (!o.quiet) std::fprintf(stderr, "\r%s: %3.0f%%", scenario.name.c_str(), 100.0 * f);
+    if (!o.quiet && f >= 1.0) std::fprintf(stderr, "\n");
+  };
+  const sim::RunResult result = sim::RunScenario(scenario, progress);
+  const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
+  sim::WriteRunFolder(o.out, scenario, result, m);
+  if (!o.no_plots) sim::PlotRunFolder(o.out);
+  std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller_mode.c_str(),
+              scenario.sensor_type.c_str(), scenario.detector_name.c_str());
+  PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");
+  PrintMetric("steady error, flexible axis", m.steady_error_mm, "mm");
+  PrintMetric("max error", m.max_error_mm, "mm");
+  PrintMetric("peak error, acceleration", m.peak_error_accel_mm, "mm");
+  PrintMetric("error at constant speed", m.steady_error_constant_mm, "mm");
+  PrintMetric("final error", m.final_error_mm, "mm");
+  if (m.losses > 0) {
+    std::printf("  beam lost %d time(s), first at %.3f s; %s\n", m.losses, m.lost_at_s,
+                m.reacquired ? ("reacquired at " + std::to_string(m.reacquired_at_s) + " s").c_str() : "not reacquired");
+  }
+  PrintMetric("real-time factor", m.realtime_factor, "x");
+  std::printf("run folder: %s\n", o.out.c_str());
+  return 0;
+}
+
+const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its run folder", [](CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  app.add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", o->out, "Run folder to write")->required();
+  app.add_option("--set", o->overrides, "Override a scenario key: key.path=value (repeatable)");
+  app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots");
+  app.add_flag("--quiet", o->quiet, "No progress line");
+  return [o]() { return Run(*o); };
+});
+
+}  // namespace
+}  // namespace beamguide::apps

@@ -1,0 +1,60 @@
+// A discrete second-order section (biquad), designed by the bilinear
+// transform with the centre frequency pre-warped, so the digital filter has
+// exactly the analogue one's gain and phase at that frequency.
+#pragma once
+
+#include <cmath>
+
+namespace beamguide::control {
+
+class Biquad {
+ public:
+  Biquad() = default;
+
+  // Band-pass H(s) = (w/Q) s / (s^2 + (w/Q) s + w^2): unity gain and zero
+  // phase at w, +90 deg lead below, -90 deg lag above.
+  static Biquad BandPass(double centre_hz, double q, double period_s) {
+    const double w = 2.0 * M_PI * centre_hz;
+    const double k = w / std::tan(w * period_s / 2.0);  // pre-warped bilinear constant
+    const double a = w / q;
+    const double d = k * k + a * k + w * w;
+    Biquad f;
+    f.b0_ = a * k / d;
+    f.b1_ = 0.0;
+    f.b2_ = -a * k / d;
+    f.a1_ = 2.0 * (w * w - k * k) / d;
+    f.a2_ = (k * k - a * k + w * w) / d;
+    return f;
+  }
+
+  // Second-order high-pass H(s) = s^2 / (s^2 + (w/Q) s + w^2) (Q = 0.7071:
+  // Butterworth). Its zero gain at DC applies twice: it also removes a ramp.
+  static Biquad HighPass(double cutoff_hz, double q, double period_s) {
+    const double w = 2.0 * M_PI * cutoff_hz;
+    const double k = w / std::tan(w * period_s / 2.0);
+    const double a = w / q;
+    const double d = k * k + a * k + w * w;
+    Biquad f;
+    f.b0_ = k * k / d;
+    f.b1_ = -2.0 * k * k / d;
+    f.b2_ = k * k / d;
+    f.a1_ = 2.0 * (w * w - k * k) / d;
+    f.a2_ = (k * k - a * k + w * w) / d;
+    return f;
+  }
+
+  // Direct form II transposed.
+  double Step(double x) {
+    const double y = b0_ * x + s1_;
+    s1_ = b1_ * x - a1_ * y + s2_;
+    s2_ = b2_ * x - a2_ * y;
+    return y;
+  }
+  void Reset() { s1_ = s2_ = 0.0; }
+
+ private:
+  double b0_ = 1.0, b1_ = 0.0, b2_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  double s1_ = 0.0, s2_ = 0.0;
+};
+
+}  // namespace beamguide::control

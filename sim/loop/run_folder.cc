@@ -1,0 +1,115 @@
+#include "sim/loop/run_folder.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/errors.h"
+#include "control/supervisor.h"
+#include "vision/spot_measurement.h"
+
+namespace beamguide::sim {
+
+namespace {
+
+std::string Num(double x) {
+  if (!std::isfinite(x)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+std::string ModeName(int mode) {
+  return mode < 0 ? "joint" : control::ToString(static_cast<control::SupervisorMode>(mode));
+}
+
+std::string TimeSeriesCsv(const RunResult& r) {
+  std::ostringstream out;
+  out << "t_s,mode,beam_on,true_x_mm,true_y_mm,meas_found,meas_status,meas_x_mm,meas_y_mm,q1_rad,q2_rad,"
+         "qd1_ref_rad_s,qd2_ref_rad_s,encoder2,theta1_est_rad,beam_x_m,beam_y_m,cmd_x_m,cmd_y_m,tip_x_m,tip_y_m,"
+         "target_x_m,target_y_m,deflection_mm\n";
+  for (const auto& s : r.samples) {
+    out << Num(s.t_s) << ',' << ModeName(s.mode) << ',' << (s.beam_on ? 1 : 0) << ',' << Num(s.true_x_m * 1e3)
+        << ',' << Num(s.true_y_m * 1e3) << ',' << (s.meas_found ? 1 : 0) << ','
+        << vision::ToString(static_cast<vision::SpotStatus>(s.meas_status)) << ',' << Num(s.meas_x_m * 1e3) << ','
+        << Num(s.meas_y_m * 1e3) << ',' << Num(s.q1_rad) << ',' << Num(s.q2_rad) << ',' << Num(s.qd1_ref_rad_s)
+        << ',' << Num(s.qd2_ref_rad_s) << ',' << s.encoder2 << ',' << Num(s.theta1_est_rad) << ','
+        << Num(s.beam_x_m) << ',' << Num(s.beam_y_m) << ',' << Num(s.cmd_x_m) << ',' << Num(s.cmd_y_m) << ','
+        << Num(s.tip_x_m) << ',' << Num(s.tip_y_m) << ',' << Num(s.target_x_m) << ',' << Num(s.target_y_m) << ','
+        << Num(s.deflection_m * 1e3) << '\n';
+  }
+  return out.str();
+}
+
+std::string EventsCsv(const RunResult& r) {
+  std::ostringstream out;
+  out << "time_s,kind,detail\n";
+  for (const auto& e : r.events) out << Num(e.time_s) << ',' << e.kind << ",\"" << e.detail << "\"\n";
+  return out.str();
+}
+
+nlohmann::json JsonNum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics& m) {
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["controller"] = s.controller_mode;
+  j["sensor"] = s.sensor_type;
+  j["detector"] = s.detector_name;
+  j["seed"] = s.seed;
+  j["settle_time_s"] = JsonNum(m.settle_time_s);
+  j["steady_error_mm"] = JsonNum(m.steady_error_mm);
+  j["steady_error_norm_mm"] = JsonNum(m.steady_error_norm_mm);
+  j["max_error_mm"] = JsonNum(m.max_error_mm);
+  j["peak_error_accel_mm"] = JsonNum(m.peak_error_accel_mm);
+  j["steady_error_constant_mm"] = JsonNum(m.steady_error_constant_mm);
+  j["final_error_mm"] = JsonNum(m.final_error_mm);
+  j["losses"] = m.losses;
+  j["reacquired"] = m.reacquired;
+  j["lost_at_s"] = JsonNum(m.lost_at_s >= 0 ? m.lost_at_s : NAN);
+  j["reacquired_at_s"] = JsonNum(m.reacquired_at_s >= 0 ? m.reacquired_at_s : NAN);
+  j["realtime_factor"] = m.realtime_factor;
+  j["frames"] = r.timing.frames;
+  j["timing_s"] = {{"physics", r.timing.physics_s}, {"render", r.timing.render_s}, {"detect", r.timing.detect_s},
+                   {"control", r.timing.control_s},  {"logging", r.timing.logging_s}, {"wall", r.timing.wall_s},
+                   {"simulated", r.timing.simulated_s}};
+  return j.dump(2) + "\n";
+}
+
+void WriteRunFolder(const std::string& dir, const Scenario& s, const RunResult& r, const RunMetrics& m) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create run folder " + dir + ": " + ec.message());
+  YAML::Emitter config;
+  config << s.Resolved();
+  WriteFileAtomic(dir + "/config.yaml", std::string(config.c_str()) + "\n");
+  WriteFileAtomic(dir + "/timeseries.csv", TimeSeriesCsv(r));
+  WriteFileAtomic(dir + "/events.csv", EventsCsv(r));
+  // metrics last: its presence says the folder is complete
+  WriteFileAtomic(dir + "/metrics.json", MetricsJson(s, r, m));
+}
+
+bool PlotRunFolder(const std::string& dir) {
+  const std::string python = BEAMGUIDE_PYTHON;
+  const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_run.py";
+  if (python.empty() || !std::filesystem::exists(script)) {
+    std::cerr << "beamguide: plots skipped (no python with matplotlib, or " << script << " missing)\n";
+    return false;
+  }
+  const std::string cmd = "\"" + python + "\" \"" + script + "\" \"" + dir + "\"";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "beamguide: plotting " << dir << " failed\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace beamguide::sim

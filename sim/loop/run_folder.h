@@ -1,0 +1,24 @@
+// The run folder of DESIGN.md section 7: config.yaml (every default written
+// out), timeseries.csv, events.csv, metrics.json, and plots. Every file is
+// written atomically (temporary file, then rename).
+#pragma once
+
+#include <string>
+
+#include "sim/loop/closed_loop.h"
+#include "sim/loop/run_metrics.h"
+
+namespace beamguide::sim {
+
+// Writes the folder (created if needed). Throws InputError naming a file it cannot write.
+void WriteRunFolder(const std::string& dir, const Scenario& scenario, const RunResult& result,
+                    const RunMetrics& metrics);
+
+// metrics.json's content.
+std::string MetricsJson(const Scenario& scenario, const RunResult& result, const RunMetrics& metrics);
+
+// Runs scripts/plot_run.py on the folder with the configured python; returns
+// false (and says why on stderr) if plotting is not possible.
+bool PlotRunFolder(const std::string& dir);
+
+}  // namespace beamguide::sim

@@ -1,0 +1,60 @@
+#include "sim/loop/run_metrics.h"
+
+#include <cmath>
+#include <limits>
+
+#include "sim/loop/metrics.h"
+
+namespace beamguide::sim {
+
+RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  RunMetrics m;
+  std::vector<double> t, ex, ey, en;
+  for (const auto& row : r.samples) {
+    t.push_back(row.t_s);
+    ex.push_back(row.true_x_m);
+    ey.push_back(row.true_y_m);
+    en.push_back(std::hypot(row.true_x_m, row.true_y_m));
+  }
+  if (t.empty()) return m;
+  const double end = t.back();
+  const MetricsParams& p = s.metrics;
+  double s0 = p.steady_window_s[0], s1 = p.steady_window_s[1];
+  if (s0 < 0.0) s0 = end - 0.5, s1 = end;
+  // settling is of the vibration about where the tip ends up (the paper's
+  // "vibration amplitude less than 0.12 mm"); the offset itself is the steady error
+  const double ey_steady = MeanOver(t, ey, s0, s1);
+  std::vector<double> vibration(ey.size());
+  for (size_t i = 0; i < ey.size(); ++i) vibration[i] = ey[i] - ey_steady;
+  m.settle_time_s = SettleTime(t, vibration, p.event_time_s, p.settle_band_m);
+  m.steady_error_mm = std::fabs(MeanOver(t, ey, s0, s1)) * 1e3;
+  m.steady_error_norm_mm = std::hypot(MeanOver(t, ex, s0, s1), MeanOver(t, ey, s0, s1)) * 1e3;
+  m.max_error_mm = PeakAbsOver(t, en, p.event_time_s, end) * 1e3;
+  m.peak_error_accel_mm = p.accel_window_s[0] >= 0.0
+                              ? PeakAbsOver(t, en, p.accel_window_s[0], p.accel_window_s[1]) * 1e3
+                              : kNaN;
+  m.steady_error_constant_mm =
+      p.constant_window_s[0] >= 0.0
+          ? std::hypot(MeanOver(t, ex, p.constant_window_s[0], p.constant_window_s[1]),
+                       MeanOver(t, ey, p.constant_window_s[0], p.constant_window_s[1])) * 1e3
+          : kNaN;
+  m.final_error_mm = en.back() * 1e3;
+  // losses and re-acquisitions, from the mode switches
+  for (const auto& e : r.events) {
+    if (e.kind != "mode") continue;
+    if (e.detail.rfind("tracking -> lost", 0) == 0) {
+      ++m.losses;
+      if (m.lost_at_s < 0.0) m.lost_at_s = e.time_s;
+      m.reacquired = false;
+    }
+    if (e.detail.find("-> tracking") != std::string::npos) {
+      m.reacquired = true;
+      if (m.lost_at_s >= 0.0 && m.reacquired_at_s < 0.0) m.reacquired_at_s = e.time_s;
+    }
+  }
+  m.realtime_factor = r.timing.wall_s > 0.0 ? r.timing.simulated_s / r.timing.wall_s : 0.0;
+  return m;
+}
+
+}  // namespace beamguide::sim

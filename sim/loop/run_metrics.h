@@ -1,0 +1,28 @@
+// The numbers a run is judged by, from its time series and events.
+#pragma once
+
+#include <string>
+
+#include "sim/loop/closed_loop.h"
+
+namespace beamguide::sim {
+
+struct RunMetrics {
+  double settle_time_s = 0.0;        // from metrics.event_time_s until |e_y - steady e_y| stays in the
+                                     // band (the paper's vibration amplitude; NaN: never)
+  double steady_error_mm = 0.0;      // |mean e_y| over the steady window (flexible axis)
+  double steady_error_norm_mm = 0.0; // |mean e| (both axes) over the steady window
+  double max_error_mm = 0.0;         // max |e| after event_time_s
+  double peak_error_accel_mm = 0.0;  // max |e| in the acceleration window (NaN if none)
+  double steady_error_constant_mm = 0.0;  // |mean e| in the constant-speed window (NaN if none)
+  double final_error_mm = 0.0;       // |e| at the end
+  int losses = 0;                    // tracking -> lost transitions
+  bool reacquired = false;           // back to tracking after the last loss
+  double lost_at_s = -1.0;           // first loss (-1: none)
+  double reacquired_at_s = -1.0;     // first return to tracking after it (-1: none)
+  double realtime_factor = 0.0;      // simulated seconds per wall second
+};
+
+RunMetrics ComputeMetrics(const Scenario& scenario, const RunResult& result);
+
+}  // namespace beamguide::sim

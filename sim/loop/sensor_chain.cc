@@ -1,0 +1,104 @@
+#include "sim/loop/sensor_chain.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "common/config_reader.h"
+#include "sim/optics/camera_renderer.h"
+#include "vision/spot_detector.h"
+
+namespace beamguide::sim {
+
+const TimedMeasurement* SensorChain::Poll(double t_s) {
+  while (!pending_.empty() && pending_.front().available_s <= t_s + 1e-12) {
+    latest_ = std::move(pending_.front());
+    pending_.pop_front();
+    have_latest_ = true;
+  }
+  return have_latest_ ? &latest_ : nullptr;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+// Camera: render each frame when its exposure ends, detect it at once, and
+// publish the measurement when the readout latency has passed.
+class CameraChain : public SensorChain {
+ public:
+  CameraChain(const CameraRenderer::Params& params, std::unique_ptr<vision::SpotDetector> detector, const Rng& rng)
+      : renderer_(params, rng.Split("fixed-pattern")), detector_(std::move(detector)), rng_(rng.Split("frames")) {
+    next_ = renderer_.Timing(0);
+  }
+
+  DetectorGeometry geometry() const override { return renderer_.geometry(); }
+
+  void OnPhysicsStep(double t_s, double /*dt_s*/, const BeamHit& hit) override {
+    // the hit at the physics step nearest the exposure start
+    if (!have_start_ && t_s >= next_.start_s - 1e-12) {
+      start_hit_ = hit;
+      have_start_ = true;
+    }
+    if (t_s < next_.end_s - 1e-12) return;
+    if (!have_start_) start_hit_ = hit;
+    const auto t0 = Clock::now();
+    renderer_.RenderInto(start_hit_, hit, index_, next_.mid_s, rng_, render_);
+    const auto t1 = Clock::now();
+    timing_.render_s += std::chrono::duration<double>(t1 - t0).count();
+    TimedMeasurement m;
+    m.index = index_;
+    m.exposure_mid_s = next_.mid_s;
+    m.available_s = next_.available_s;
+    m.measurement = detector_->Detect(render_.frame);
+    m.truth = render_.truth;
+    timing_.detect_s += Since(t1);
+    ++timing_.frames;
+    if (sink_) sink_(render_.frame, render_.truth);
+    Publish(std::move(m));
+    ++index_;
+    next_ = renderer_.Timing(index_);
+    have_start_ = false;
+    if (t_s >= next_.start_s - 1e-12) {  // back-to-back exposures: this hit starts the next
+      start_hit_ = hit;
+      have_start_ = true;
+    }
+  }
+
+ private:
+  CameraRenderer renderer_;
+  std::unique_ptr<vision::SpotDetector> detector_;
+  Rng rng_;
+  CameraRender render_;
+  FrameTiming next_;
+  std::int64_t index_ = 0;
+  BeamHit start_hit_;
+  bool have_start_ = false;
+};
+
+// The detector reads ADU; unless told otherwise it knows the camera's gain,
+// black level and read noise (a real user would calibrate them).
+YAML::Node DetectorConfigFor(const YAML::Node& given, const CameraRenderer::Params& cam) {
+  YAML::Node cfg = given ? YAML::Clone(given) : YAML::Node(YAML::NodeType::Map);
+  if (!cfg["gain_e_per_adu"]) cfg["gain_e_per_adu"] = cam.gain_e_per_adu;
+  if (!cfg["offset_adu"]) cfg["offset_adu"] = cam.black_level_adu;
+  if (!cfg["read_noise_e"]) cfg["read_noise_e"] = cam.read_noise_e;
+  return cfg;
+}
+
+}  // namespace
+
+std::unique_ptr<SensorChain> MakeSensorChain(const std::string& type, const YAML::Node& sensor_params,
+                                             const std::string& detector_name, const YAML::Node& detector_params,
+                                             const Rng& rng, const std::string& where) {
+  if (type == "camera") {
+    CameraRenderer::Params cam;
+    LoadParams(sensor_params, where + ": sensor.camera", cam);
+    const vision::CameraModel model(cam.camera);
+    auto detector = vision::MakeSpotDetector(detector_name, DetectorConfigFor(detector_params, cam), model);
+    return std::make_unique<CameraChain>(cam, std::move(detector), rng);
+  }
+  throw ConfigError(where + ": sensor.type '" + type + "' is not available in the closed loop yet");
+}
+
+}  // namespace beamguide::sim

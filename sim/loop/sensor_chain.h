@@ -1,0 +1,70 @@
+// The end-effector sensor as the controller experiences it: the optics
+// render frames (or PSD / quad-cell samples) from the true beam hits, a
+// detector measures them, and each measurement becomes available only after
+// its exposure and readout latency. The controller polls for the newest
+// finished measurement at each control tick.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/rng.h"
+#include "sim/optics/beam_hit.h"
+#include "vision/image_frame.h"
+#include "vision/spot_measurement.h"
+
+namespace beamguide::sim {
+
+struct TimedMeasurement {
+  std::int64_t index = -1;
+  double exposure_mid_s = 0.0;
+  double available_s = 0.0;
+  vision::SpotMeasurement measurement;
+  vision::SpotTruth truth;
+};
+
+// Seconds spent per stage, summed over a run (for the real-time split).
+struct SensorTiming {
+  double render_s = 0.0;
+  double detect_s = 0.0;
+  std::int64_t frames = 0;
+};
+
+// Called with every rendered camera frame and its truth (for recording).
+using FrameSink = std::function<void(const vision::ImageFrame&, const vision::SpotTruth&)>;
+
+class SensorChain {
+ public:
+  virtual ~SensorChain() = default;
+  // The true hit at the end of one physics step of length dt ending at t_s.
+  virtual void OnPhysicsStep(double t_s, double dt_s, const BeamHit& hit) = 0;
+  // The newest measurement available at t_s (nullptr before the first).
+  const TimedMeasurement* Poll(double t_s);
+  const SensorTiming& timing() const { return timing_; }
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+  // The active area on the detector plane D.
+  virtual DetectorGeometry geometry() const = 0;
+
+ protected:
+  void Publish(TimedMeasurement m) { pending_.push_back(std::move(m)); }
+  SensorTiming timing_;
+  FrameSink sink_;
+
+ private:
+  std::deque<TimedMeasurement> pending_;
+  TimedMeasurement latest_;
+  bool have_latest_ = false;
+};
+
+// Builds the chain of sensor type "camera", "psd" or "quad-cell" with its
+// optics params and (camera) detector; `rng` is the sensor's own stream.
+std::unique_ptr<SensorChain> MakeSensorChain(const std::string& type, const YAML::Node& sensor_params,
+                                             const std::string& detector_name, const YAML::Node& detector_params,
+                                             const Rng& rng, const std::string& where);
+
+}  // namespace beamguide::sim
