@@ -56,6 +56,7 @@ struct BenchArgs {
   bool no_plots = false;
   bool skip_bad_frames = false;
   bool quiet = false;
+  bool exact_crlb = false;
 };
 
 std::string ResolveInput(const std::string& path) {
@@ -150,6 +151,7 @@ int RunBenchCommand(const BenchArgs& args) {
   data::BenchOptions opt;
   opt.detectors = detectors;
   opt.threads = threads;
+  opt.exact_crlb = args.exact_crlb;
   if (!args.detector_config.empty()) opt.detector_config = LoadYamlFile(args.detector_config);
   if (!args.quiet) {
     opt.progress = [](int done, int total, const std::string& d, const std::string& c) {
@@ -228,6 +230,8 @@ const CommandRegistrar kBench(
       sub.add_flag("--no-plots", args->no_plots, "do not run scripts/plot_bench.py");
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames of --dataset");
       sub.add_flag("--quiet", args->quiet, "no progress on stderr");
+      sub.add_flag("--exact-crlb", args->exact_crlb,
+                   "exact Poisson x Gaussian CRLB per frame (about 50 ms a frame) instead of the shifted-Poisson one");
       return [args]() { return RunBenchCommand(*args); };
     });
 

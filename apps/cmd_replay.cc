@@ -3,6 +3,9 @@
 // detections.csv (frame, file, found, u_px, v_px, sigma_u_px, sigma_v_px,
 // signal, status); with ground truth also stats.json (vision/accuracy_stats.h).
 // Without --out the detections go to stdout and the summary to stderr.
+// With --follower the detections also drive control::EndpointFollower (Eq. 1)
+// frame by frame, and follower.csv logs the joint speed references it would
+// have sent (theta2 from a dataset's theta2_rad column, else --theta2-deg).
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <yaml-cpp/yaml.h>
@@ -12,12 +15,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
 #include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "control/encoder.h"
+#include "control/endpoint_follower.h"
 #include "data/bench_runner.h"
 #include "data/csv.h"
 #include "data/frame_source.h"
@@ -38,6 +44,72 @@ struct ReplayArgs {
   std::string out;
   bool skip_bad_frames = false;
   bool quiet = false;
+  bool follower = false;
+  std::string follower_config;
+  double theta2_deg = 90.0;
+  bool exact_crlb = false;
+};
+
+// The endpoint follower fed with the replayed detections (--follower).
+class FollowerLog {
+ public:
+  FollowerLog(const ReplayArgs& args, const data::SourceInfo& info, const std::string& path) : path_(path) {
+    control::EndpointFollower::Params p;
+    if (!args.follower_config.empty()) {
+      LoadParams(LoadYamlFile(args.follower_config), args.follower_config, p);
+    } else {
+      p.Validate();
+    }
+    follower_ = std::make_unique<control::EndpointFollower>(p);
+    encoder_ = std::make_unique<control::Encoder>(p.encoder2);
+    const auto& cols = info.manifest.extra_columns;
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      if (cols[i] == "theta2_rad") theta2_column_ = static_cast<int>(i);
+    }
+    theta2_rad_ = args.theta2_deg * 3.14159265358979323846 / 180.0;
+    file_ = std::fopen((path_ + ".part").c_str(), "wb");
+    if (!file_) throw InputError("cannot open " + path_ + ".part for writing");
+    std::fputs("frame,time_s,offset_valid,offset_x_m,offset_y_m,theta2_rad,encoder2_count,qd1_ref_rad_s,"
+               "qd2_ref_rad_s,v_x_m_s,v_y_m_s,near_singular,speed_limited\n", file_);
+  }
+  ~FollowerLog() {
+    if (file_) std::fclose(file_);
+  }
+
+  void Step(const data::FrameRecord& rec, const vision::SpotMeasurement& m) {
+    double theta2 = theta2_rad_;
+    if (theta2_column_ >= 0 && !data::ParseDouble(rec.extras[static_cast<std::size_t>(theta2_column_)], theta2)) {
+      throw InputError(rec.file + ": theta2_rad '" + rec.extras[static_cast<std::size_t>(theta2_column_)] +
+                       "' is not a number");
+    }
+    control::EndpointFollower::Input in;
+    in.offset_valid = m.found();
+    if (m.found()) in.offset_T_m = Eigen::Vector2d(m.x_m, m.y_m);  // D's axes are T's (X_TD = identity)
+    in.encoder2_count = encoder_->Count(theta2);
+    const control::EndpointFollower::Output out = follower_->Step(in);
+    const std::string row = std::to_string(rec.frame.index) + "," + data::FormatDouble(rec.frame.time_s) + "," +
+                            (in.offset_valid ? "1" : "0") + "," + data::FormatDouble(in.offset_T_m.x()) + "," +
+                            data::FormatDouble(in.offset_T_m.y()) + "," + data::FormatDouble(theta2) + "," +
+                            std::to_string(in.encoder2_count) + "," + data::FormatDouble(out.qd_ref_rad_s.x()) +
+                            "," + data::FormatDouble(out.qd_ref_rad_s.y()) + "," +
+                            data::FormatDouble(out.v_T_m_s.x()) + "," + data::FormatDouble(out.v_T_m_s.y()) + "," +
+                            (out.near_singular ? "1" : "0") + "," + (out.speed_limited ? "1" : "0") + "\n";
+    std::fputs(row.c_str(), file_);
+  }
+
+  void Finish() {
+    const bool ok = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!ok || std::rename((path_ + ".part").c_str(), path_.c_str()) != 0) throw InputError("cannot finish " + path_);
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<control::EndpointFollower> follower_;
+  std::unique_ptr<control::Encoder> encoder_;
+  int theta2_column_ = -1;
+  double theta2_rad_ = 0.0;
+  std::FILE* file_ = nullptr;
 };
 
 // A relative path that does not exist from here is also tried from the repo root.
@@ -80,6 +152,7 @@ int RunReplay(const ReplayArgs& args) {
     if (!config["read_noise_e"] && info.manifest.read_noise_e > 0.0) config["read_noise_e"] = info.manifest.read_noise_e;
   }
   auto detector = vision::MakeSpotDetector(args.detector, config, camera);
+  if (args.follower && args.out.empty()) throw ConfigError("replay: --follower needs --out (it writes follower.csv)");
 
   // outputs: detections.csv.part, renamed when the whole source was read
   std::FILE* csv = stdout;
@@ -94,6 +167,8 @@ int RunReplay(const ReplayArgs& args) {
     if (!csv) throw InputError("cannot open " + part_path + " for writing");
   }
   std::ostream& report = args.out.empty() ? std::cerr : std::cout;
+  std::unique_ptr<FollowerLog> follower;
+  if (args.follower) follower = std::make_unique<FollowerLog>(args, info, (fs::path(args.out) / "follower.csv").string());
   std::fputs("frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status\n", csv);
 
   vision::AccuracyStats stats;
@@ -116,7 +191,8 @@ int RunReplay(const ReplayArgs& args) {
         any_truth = true;
         const data::DatasetCondition* c = info.manifest.FindCondition(rec.condition);
         double sd_u = 0.0, sd_v = 0.0;
-        if (!data::FrameCrlb(rec.truth, data::NoiseOf(info.manifest, c ? *c : data::DatasetCondition{}), sd_u, sd_v)) {
+        if (!data::FrameCrlb(rec.truth, data::NoiseOf(info.manifest, c ? *c : data::DatasetCondition{}), sd_u, sd_v,
+                             args.exact_crlb)) {
           sd_u = sd_v = 0.0;
         }
         stats.Add(m, rec.truth, us, sd_u, sd_v);
@@ -127,6 +203,7 @@ int RunReplay(const ReplayArgs& args) {
                         data::FormatDouble(std::sqrt(std::max(0.0, m.cov_vv_px2))) + "," +
                         data::FormatDouble(m.signal) + "," + vision::ToString(m.status) + "\n";
       std::fputs(row.c_str(), csv);
+      if (follower) follower->Step(rec, m);
       if (!args.quiet && std::chrono::duration<double>(b - last_progress).count() > 0.5) {
         last_progress = b;
         std::cerr << "replay: " << frames << (info.frames > 0 ? "/" + std::to_string(info.frames) : "")
@@ -150,6 +227,7 @@ int RunReplay(const ReplayArgs& args) {
   } else {
     std::fflush(stdout);
   }
+  if (follower) follower->Finish();
 
   // summary and statistics
   nlohmann::json j;
@@ -211,6 +289,12 @@ const CommandRegistrar kReplay(
       sub.add_option("--out", args->out, "folder for detections.csv and stats.json (default: CSV to stdout)");
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames instead of failing");
       sub.add_flag("--quiet", args->quiet, "no progress on stderr");
+      sub.add_flag("--follower", args->follower,
+                   "feed the detections to the endpoint follower; log its joint speed references in follower.csv");
+      sub.add_flag("--exact-crlb", args->exact_crlb, "exact Poisson x Gaussian CRLB (slow) instead of shifted Poisson");
+      sub.add_option("--follower-config", args->follower_config, "YAML EndpointFollower params");
+      sub.add_option("--theta2-deg", args->theta2_deg, "joint-2 angle for the follower when the source has no theta2_rad")
+          ->capture_default_str();
       return [args]() { return RunReplay(*args); };
     });
 

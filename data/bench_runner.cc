@@ -69,12 +69,12 @@ struct Bounds {
   std::vector<double> sd_u, sd_v;  // 0 where unknown
 };
 
-Bounds GroupBounds(const DatasetManifest& m, const Group& g) {
+Bounds GroupBounds(const DatasetManifest& m, const Group& g, bool exact) {
   Bounds b;
   const SensorNoise noise = NoiseOf(m, g.condition);
   for (const FrameRecord* f : g.frames) {
     double su = 0.0, sv = 0.0;
-    if (!f->has_truth || !FrameCrlb(f->truth, noise, su, sv)) su = sv = 0.0;
+    if (!f->has_truth || !FrameCrlb(f->truth, noise, su, sv, exact)) su = sv = 0.0;
     b.sd_u.push_back(su);
     b.sd_v.push_back(sv);
   }
@@ -150,7 +150,8 @@ SensorNoise NoiseOf(const DatasetManifest& manifest, const DatasetCondition& con
   return n;
 }
 
-bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px) {
+bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px,
+               bool exact) {
   if (!truth.beam_on || !truth.on_active_area || !std::isfinite(noise.background_e_per_px)) return false;
   if (!(truth.signal_e > 0.0) || !(truth.sigma_u_px > 0.0) || !(truth.sigma_v_px > 0.0)) return false;
   vision::CrlbSpot spot;
@@ -162,7 +163,8 @@ bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double&
   spot.read_noise_e = noise.read_noise_e;
   spot.half_window_px = std::max(3, static_cast<int>(std::ceil(4.0 * spot.sigma_px)));
   try {
-    const vision::CrlbResult b = vision::PixelGaussianCrlb(spot);
+    const vision::CrlbResult b =
+        vision::PixelGaussianCrlb(spot, exact ? vision::CrlbNoise::kExact : vision::CrlbNoise::kShiftedPoisson);
     sd_u_px = b.sd_u_px;
     sd_v_px = b.sd_v_px;
   } catch (const ConfigError&) {
@@ -191,7 +193,7 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
   {
     std::atomic<std::size_t> next_group{0};
     auto bound_work = [&] {
-      for (std::size_t g; (g = next_group.fetch_add(1)) < groups.size();) bounds[g] = GroupBounds(manifest, groups[g]);
+      for (std::size_t g; (g = next_group.fetch_add(1)) < groups.size();) bounds[g] = GroupBounds(manifest, groups[g], options.exact_crlb);
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < std::max(1, options.threads); ++t) pool.emplace_back(bound_work);

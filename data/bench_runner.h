@@ -42,6 +42,7 @@ struct BenchOptions {
   // Called after each finished task (from worker threads, serialised).
   std::function<void(int done, int total, const std::string& detector, const std::string& condition)> progress;
   bool keep_errors = true;  // keep per-frame errors (for histograms)
+  bool exact_crlb = false;  // FrameCrlb(exact): the exact Poisson (x) Gaussian bound, slow
 };
 
 struct BenchResult {
@@ -70,7 +71,10 @@ struct SensorNoise {
 SensorNoise NoiseOf(const DatasetManifest& manifest, const DatasetCondition& condition);
 // The per-axis Cramer-Rao bound of one frame (sd_u, sd_v); false if unknown
 // (no spot, or the background is not known).
-bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px);
+// `exact` selects vision::CrlbNoise::kExact (about 50 ms a frame); the default is
+// kShiftedPoisson (Huang 2013: Fisher information 1 / (mu + rn^2) per pixel, microseconds).
+bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px,
+               bool exact = false);
 
 // Runs the benchmark. Throws ConfigError for an unknown detector or key.
 std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::vector<FrameRecord>& frames,

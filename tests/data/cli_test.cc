@@ -139,6 +139,13 @@ TEST(Cli, RecordThenReplayBitForBitWithTheLoopsStatistics) {
   const std::string det = ReadText(dir + "/replay/detections.csv");
   EXPECT_EQ(det.substr(0, det.find('\n')), "frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status");
   EXPECT_EQ(std::count(det.begin(), det.end(), '\n'), 31);
+  // the endpoint follower fed with the replayed detections
+  const Result f = Cli("replay '" + ds + "' --out '" + dir + "/follow' --quiet --follower --theta2-deg 80");
+  ASSERT_EQ(f.code, 0) << f.err;
+  const std::string log = ReadText(dir + "/follow/follower.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 31);
+  EXPECT_EQ(log.substr(0, 24), "frame,time_s,offset_vali");
+  EXPECT_EQ(Cli("replay '" + ds + "' --follower --quiet").code, 2);  // needs --out
 }
 
 TEST(Cli, RecordWritesADatasetAndRefusesToOverwriteIt) {
