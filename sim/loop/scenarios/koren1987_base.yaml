@@ -20,7 +20,7 @@ arm:
     # stays at the paper's ~0.6 mm (0.60 link + 0.05 half dead band + 0.03 gear)
     backlash_deg: 0.008
     # a speed loop with weak integral action, like an analogue servo amplifier;
-    # the preset's 3000 N m/rad made endpoint control hunt in the backlash
+    # with the preset's 3000 N m/rad endpoint control hunts in the backlash
     velocity_integral_gain_n_m_per_rad: 300
     # endpoint control reads only the paper's coarse 512-count encoder
     encoder: {counts_per_rev: 512}

@@ -1,0 +1,69 @@
+// `beamguide paper --out DIR`: the four experiments of the paper's section 4
+// (and the tolerance claim of section 2), with joint and endpoint control,
+// their run folders, paper-style figures, report.md and summary.json.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "apps/command.h"
+#include "common/atomic_file.h"
+#include "sim/loop/paper.h"
+
+namespace beamguide::apps {
+namespace {
+
+struct PaperOptions {
+  std::string out;
+  std::string scenarios = std::string(BEAMGUIDE_SOURCE_DIR) + "/sim/loop/scenarios";
+  int threads = 0;
+  bool no_plots = false;
+};
+
+int RunPaperCommand(const PaperOptions& o) {
+  auto runs = sim::PaperRuns(o.scenarios);
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
+  const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  const auto t0 = std::chrono::steady_clock::now();
+  sim::RunPaper(runs, o.out, threads, !o.no_plots);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // real-time factor of one image-in-loop run on one core: simulated / wall, summed
+  double simulated = 0.0, run_wall = 0.0;
+  for (const auto& r : runs) {
+    simulated += r.loaded.duration_s;
+    run_wall += r.wall_s;
+  }
+  const double rtf = run_wall > 0 ? simulated / run_wall : 0.0;
+  WriteFileAtomic(o.out + "/summary.json", sim::PaperSummaryJson(runs, rtf));
+  WriteFileAtomic(o.out + "/report.md", sim::PaperReportMarkdown(runs, rtf, wall));
+  if (!o.no_plots) {
+    const std::string cmd = std::string("\"") + BEAMGUIDE_PYTHON + "\" \"" + BEAMGUIDE_SOURCE_DIR +
+                            "/scripts/plot_paper.py\" \"" + o.out + "\"";
+    if (std::string(BEAMGUIDE_PYTHON).empty() || std::system(cmd.c_str()) != 0) {
+      std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
+    }
+  }
+  std::printf("paper: %zu runs in %.1f s (real-time factor %.1f per core)\n", runs.size(), wall, rtf);
+  std::printf("report: %s/report.md\nsummary: %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+const CommandRegistrar kPaper("paper", "Reproduce the paper's experiments (section 4) and write a report",
+                              [](CLI::App& app) {
+                                auto o = std::make_shared<PaperOptions>();
+                                app.add_option("--out", o->out, "Folder for the runs, figures and report")->required();
+                                app.add_option("--scenarios", o->scenarios, "Folder of the paper scenarios");
+                                app.add_option("--threads", o->threads, "Runs in parallel (default: all cores)");
+                                app.add_flag("--no-plots", o->no_plots, "Skip the PNG figures");
+                                return [o]() { return RunPaperCommand(*o); };
+                              });
+
+}  // namespace
+}  // namespace beamguide::apps

@@ -1,0 +1,20 @@
+# Paper section 4.4 (Fig. 11): the beam is cut while the arm follows a move;
+# the arm goes on autonomously toward the announced final location through
+# Eq. (2) with the coarse 512-count theta2 and theta1 estimated from the last
+# sighting, finds the beam there, and endpoint control takes over.
+base: endpoint_control.yaml
+name: reacquisition
+duration_s: 4.0
+guidance:
+  program:
+    segments:
+      - {type: dwell, duration_s: 0.3}
+      - {type: line, to_m: [0.42, 0.66], speed_m_per_s: 0.1, accel_m_per_s2: 0.5}
+      - {type: dwell, duration_s: 2.0}
+    interruptions:
+      - {start_s: 0.8, end_s: 2.6}
+controller:
+  # a moving arm: the lower deflection gain of the tracking runs, no integral
+  follower: {kp_y_per_s: 20, ki_y_per_s2: 0, damping_gain_y_per_s: 10, feedforward_gain: 1.0}
+  joint: {max_tool_speed_m_s: 0.1, max_tool_accel_m_s2: 0.5}
+metrics: {event_time_s: 2.6, steady_window_s: [3.5, 4.0]}

@@ -1,0 +1,16 @@
+# Paper section 4.3 (Fig. 10): the beam starts from rest and accelerates to
+# 0.1 m/s (the mirror motors' 0.01 s lag shapes the start), here along link 2
+# (world +y at theta1 = 0, theta2 = 90 deg: the stiff direction). The 1987
+# law: proportional only, no integral, no feed-forward; kp along link 2 sets
+# the constant-speed lag v / kp = 0.5 mm, as the paper measured.
+base: endpoint_control.yaml
+name: tracking-paper-along
+duration_s: 2.5
+guidance:
+  program:
+    segments:
+      - {type: dwell, duration_s: 0.3}
+      - {type: velocity_step, direction_deg: 90, speed_m_per_s: 0.1, accel_m_per_s2: 0, duration_s: 2.2}
+controller:
+  follower: {kp_x_per_s: 200, kp_y_per_s: 10, ki_y_per_s2: 0, damping_gain_y_per_s: 30}
+metrics: {event_time_s: 0.3, accel_window_s: [0.3, 0.5], constant_window_s: [1.5, 2.5]}
