@@ -15,10 +15,10 @@ arm:
     damping_ratio: 0.02
     higher_modes_damping_ratio: 0.02
   joint2:
-    # backlash: a 0.10 mm dead band at the tip. Enough for a visible steady
+    # backlash: a 0.08 mm dead band at the tip. Enough for a visible steady
     # error under joint control, small enough that 5 N under joint control
-    # stays at the paper's ~0.6 mm (0.60 link + 0.05 half dead band + 0.03 gear)
-    backlash_deg: 0.008
+    # stays at the paper's ~0.6 mm (0.60 link + 0.04 half dead band + 0.03 gear)
+    backlash_deg: 0.006
     # a speed loop with weak integral action, like an analogue servo amplifier;
     # with the preset's 3000 N m/rad endpoint control hunts in the backlash
     velocity_integral_gain_n_m_per_rad: 300

@@ -14,7 +14,7 @@ guidance:
     interruptions:
       - {start_s: 0.8, end_s: 2.6}
 controller:
-  # a moving arm: the lower deflection gain of the tracking runs, no integral
-  follower: {kp_y_per_s: 20, ki_y_per_s2: 0, damping_gain_y_per_s: 10, feedforward_gain: 1.0}
+  # a moving arm: the lower deflection gain of the tracking runs, with integral
+  follower: {kp_y_per_s: 20, ki_y_per_s2: 20, damping_gain_y_per_s: 10, feedforward_gain: 1.0}
   joint: {max_tool_speed_m_s: 0.1, max_tool_accel_m_s2: 0.5}
 metrics: {event_time_s: 2.6, steady_window_s: [3.5, 4.0]}

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "common/errors.h"
+#include "sim/loop/closed_loop.h"
+#include "sim/loop/run_folder.h"
+#include "sim/loop/run_metrics.h"
+#include "sim/loop/scenario.h"
+
+namespace beamguide::sim {
+namespace {
+
+const std::string kDir = BEAMGUIDE_SCENARIOS;
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void ExpectConfigError(const std::string& path, const std::vector<std::string>& overrides,
+                       const std::vector<std::string>& needles) {
+  try {
+    LoadScenario(path, overrides);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const ConfigError& e) {
+    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+  }
+}
+
+TEST(Scenario, UnknownKeysAreErrorsNamingKeyAndFile) {
+  const std::string base = "base: " + kDir + "/impulse_endpoint.yaml\n";
+  ExpectConfigError(WriteTemp("a.yaml", base + "colour: red\n"), {}, {"a.yaml", "colour"});
+  ExpectConfigError(WriteTemp("b.yaml", base + "arm: {link2: {stifness: 3}}\n"), {}, {"b.yaml", "stifness"});
+  ExpectConfigError(WriteTemp("c.yaml", base + "controller: {follower: {kp_z_per_s: 3}}\n"), {},
+                    {"c.yaml", "kp_z_per_s"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.gain=3"}, {"gain"});
+}
+
+TEST(Scenario, BadValuesAndFilesAreClearErrors) {
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"duration_s=-1"}, {"duration_s"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.kp_y_per_s=.nan"}, {"kp_y_per_s"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"arm.preset=koren2000"}, {"koren2000"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.mode=magic"}, {"controller.mode"});
+  ExpectConfigError(WriteTemp("d.yaml", "name: [unclosed\n"), {}, {"d.yaml", "malformed"});
+  EXPECT_THROW(LoadScenario(kDir + "/does_not_exist.yaml"), InputError);
+  // a control period that is not a whole number of physics steps
+  const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"control_period_s=0.0009"});
+  EXPECT_THROW(RunScenario(s), ConfigError);
+}
+
+// Same scenario, same seed: the same bytes in the time series.
+TEST(Scenario, SameSeedGivesIdenticalOutput) {
+  const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"duration_s=1.0"});
+  const std::string a = ::testing::TempDir() + "run_a", b = ::testing::TempDir() + "run_b";
+  const RunResult r1 = RunScenario(s), r2 = RunScenario(s);
+  WriteRunFolder(a, s, r1, ComputeMetrics(s, r1));
+  WriteRunFolder(b, s, r2, ComputeMetrics(s, r2));
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(slurp(a + "/timeseries.csv"), slurp(b + "/timeseries.csv"));
+  EXPECT_EQ(slurp(a + "/events.csv"), slurp(b + "/events.csv"));
+  EXPECT_FALSE(slurp(a + "/config.yaml").empty());
+  // a different seed changes the camera noise, hence the measurements
+  const Scenario s2 = LoadScenario(kDir + "/impulse_endpoint.yaml", {"duration_s=1.0", "seed=2"});
+  const RunResult r3 = RunScenario(s2);
+  EXPECT_NE(r3.samples[100].meas_x_m, r1.samples[100].meas_x_m);
+}
+
+// The controller sees the camera's measurement, which tracks the truth: the
+// detector error on the still beam is a few micrometres (cog, 0.1 mm pixels).
+TEST(Scenario, MeasuredOffsetFollowsTheTrueOffset) {
+  const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"duration_s=1.5"});
+  const RunResult r = RunScenario(s);
+  double worst = 0.0;
+  int found = 0;
+  for (size_t i = 10; i < r.samples.size(); ++i) {
+    const auto& row = r.samples[i];
+    if (!row.meas_found) continue;
+    ++found;
+    // the measurement is up to 1.1 ms old (exposure + readout): compare with the truth then
+    const auto& then = r.samples[i - 1];
+    worst = std::fmax(worst, std::hypot(row.meas_x_m - then.true_x_m, row.meas_y_m - then.true_y_m));
+  }
+  EXPECT_GT(found, static_cast<int>(r.samples.size()) - 20);
+  EXPECT_LT(worst, 0.03e-3);
+}
+
+}  // namespace
+}  // namespace beamguide::sim
