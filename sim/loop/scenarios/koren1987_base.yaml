@@ -27,8 +27,6 @@ arm:
 guidance:
   start_at_tip: true
   manipulator: {mode: mirror, mirror_position_m: [0.3, 0.75, 1.5], tau_s: 0.01}
-  program:
-    interruptions: []
 sensor:
   type: camera
   camera:
