@@ -5,6 +5,8 @@
 
 #include "common/config_reader.h"
 #include "sim/optics/camera_renderer.h"
+#include "sim/optics/electrode_renderers.h"
+#include "vision/electrode_detector.h"
 #include "vision/spot_detector.h"
 
 namespace beamguide::sim {
@@ -76,6 +78,44 @@ class CameraChain : public SensorChain {
   bool have_start_ = false;
 };
 
+// PSD or quad cell: one sample of the electrode currents per sample period,
+// read at the end of the period (the analogue front end integrates over it).
+template <class Renderer>
+class ElectrodeChain : public SensorChain {
+ public:
+  ElectrodeChain(const typename Renderer::Params& params, std::unique_ptr<vision::ElectrodeDetector> detector,
+                 const Rng& rng)
+      : renderer_(params), detector_(std::move(detector)), rng_(rng.Split("samples")),
+        period_s_(params.diode.sample_period_s) {}
+
+  DetectorGeometry geometry() const override { return renderer_.geometry(); }
+
+  void OnPhysicsStep(double t_s, double /*dt_s*/, const BeamHit& hit) override {
+    if (t_s < (index_ + 1) * period_s_ - 1e-12) return;
+    const auto t0 = Clock::now();
+    const ElectrodeRender r = renderer_.Sample(hit, index_, t_s, rng_);
+    const auto t1 = Clock::now();
+    timing_.render_s += std::chrono::duration<double>(t1 - t0).count();
+    TimedMeasurement m;
+    m.index = index_;
+    m.exposure_mid_s = t_s - 0.5 * period_s_;
+    m.available_s = t_s;
+    m.measurement = detector_->Detect(r.sample);
+    m.truth = r.truth;
+    timing_.detect_s += Since(t1);
+    ++timing_.frames;
+    Publish(std::move(m));
+    ++index_;
+  }
+
+ private:
+  Renderer renderer_;
+  std::unique_ptr<vision::ElectrodeDetector> detector_;
+  Rng rng_;
+  double period_s_;
+  std::int64_t index_ = 0;
+};
+
 // The detector reads ADU; unless told otherwise it knows the camera's gain,
 // black level and read noise (a real user would calibrate them).
 YAML::Node DetectorConfigFor(const YAML::Node& given, const CameraRenderer::Params& cam) {
@@ -98,7 +138,24 @@ std::unique_ptr<SensorChain> MakeSensorChain(const std::string& type, const YAML
     auto detector = vision::MakeSpotDetector(detector_name, DetectorConfigFor(detector_params, cam), model);
     return std::make_unique<CameraChain>(cam, std::move(detector), rng);
   }
-  throw ConfigError(where + ": sensor.type '" + type + "' is not available in the closed loop yet");
+  YAML::Node cfg = detector_params ? YAML::Clone(detector_params) : YAML::Node(YAML::NodeType::Map);
+  if (type == "psd") {
+    PsdRenderer::Params psd;
+    LoadParams(sensor_params, where + ": sensor.psd", psd);
+    if (!cfg["active_length_m"]) cfg["active_length_m"] = psd.active_length_m;
+    return std::make_unique<ElectrodeChain<PsdRenderer>>(psd, vision::MakeElectrodeDetector("psd", cfg), rng);
+  }
+  if (type == "quad-cell") {
+    QuadCellRenderer::Params quad;
+    LoadParams(sensor_params, where + ": sensor.quad_cell", quad);
+    // the detector is told the cell and the spot it was calibrated for
+    if (!cfg["active_size_m"]) cfg["active_size_m"] = quad.cell_size_m;
+    if (!cfg["gap_m"]) cfg["gap_m"] = quad.gap_m;
+    if (!cfg["spot_sigma_m"]) cfg["spot_sigma_m"] = quad.diode.beam_diameter_m / 4.0;
+    return std::make_unique<ElectrodeChain<QuadCellRenderer>>(quad, vision::MakeElectrodeDetector("quad-cell", cfg),
+                                                               rng);
+  }
+  throw ConfigError(where + ": sensor.type '" + type + "' is not camera, psd or quad-cell");
 }
 
 }  // namespace beamguide::sim

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -89,6 +90,31 @@ TEST(Scenario, MeasuredOffsetFollowsTheTrueOffset) {
   }
   EXPECT_GT(found, static_cast<int>(r.samples.size()) - 20);
   EXPECT_LT(worst, 0.03e-3);
+}
+
+}  // namespace
+}  // namespace beamguide::sim
+
+namespace beamguide::sim {
+namespace {
+
+// The same loop closes on a PSD and on a quad cell: the measured offset
+// follows the truth, and the impulse still settles (measured 0.29 s for both).
+TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
+  for (const char* name : {"impulse_endpoint_psd", "impulse_endpoint_quad"}) {
+    const Scenario s = LoadScenario(kDir + "/" + name + ".yaml");
+    const RunResult r = RunScenario(s);
+    const RunMetrics m = ComputeMetrics(s, r);
+    EXPECT_LT(m.settle_time_s, 0.75) << name;
+    EXPECT_EQ(m.losses, 0) << name;
+    double worst = 0.0;
+    for (size_t i = 10; i < r.samples.size(); ++i) {
+      if (!r.samples[i].meas_found) continue;
+      worst = std::fmax(worst, std::hypot(r.samples[i].meas_x_m - r.samples[i - 1].true_x_m,
+                                          r.samples[i].meas_y_m - r.samples[i - 1].true_y_m));
+    }
+    EXPECT_LT(worst, 0.03e-3) << name;
+  }
 }
 
 }  // namespace
