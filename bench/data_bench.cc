@@ -39,9 +39,11 @@ sim::CameraRender RenderOne(const sim::CameraRenderer& r, int i, Rng& rng) {
 }
 
 // a folder of kFrames rendered 128x128 frames (12 bits in 16-bit PNG), made once
-const std::string& Folder() {
-  static const std::string dir = [] {
-    const fs::path d = fs::temp_directory_path() / "beamguide_data_bench_frames";
+std::string Folder() {
+  const fs::path d = fs::temp_directory_path() / "beamguide_data_bench_frames";
+  static bool made = false;
+  if (!made) {
+    made = true;
     fs::remove_all(d);
     fs::create_directories(d);
     const sim::CameraRenderer renderer(RendererParams());
@@ -49,15 +51,15 @@ const std::string& Folder() {
     for (int i = 0; i < kFrames; ++i) {
       char name[32];
       std::snprintf(name, sizeof(name), "f%04d.png", i);
-      cv::imwrite((d / name).string(), RenderOne(renderer, i, rng).frame.image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+      const sim::CameraRender r = RenderOne(renderer, i, rng);
+      cv::imwrite((d / name).string(), r.frame.image, {cv::IMWRITE_PNG_COMPRESSION, 1});
     }
-    return d.string();
-  }();
-  return dir;
+  }
+  return d.string();
 }
 
 void BM_DecodeOnly(benchmark::State& state) {
-  const std::string& dir = Folder();
+  const std::string dir = Folder();
   for (auto _ : state) {
     auto src = data::OpenFrameSource(dir);
     data::FrameRecord rec;
@@ -69,7 +71,7 @@ BENCHMARK(BM_DecodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // replay with cog; arg 1 = decode on a prefetch thread
 void BM_ReplayCog(benchmark::State& state) {
-  const std::string& dir = Folder();
+  const std::string dir = Folder();
   const vision::CameraModel camera(RendererParams().camera);
   auto cog = vision::MakeSpotDetector("cog", camera);
   std::int64_t found = 0;
