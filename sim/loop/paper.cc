@@ -82,6 +82,31 @@ const PaperRun& Find(const std::vector<PaperRun>& runs, const std::string& key) 
   throw std::runtime_error("paper: no run " + key);
 }
 
+// The runs that the summary and the report quote, looked up once.
+struct PaperNumbers {
+  RunMetrics impulse_joint, impulse_endpoint, load_joint, load_endpoint;
+  RunMetrics tracking_paper_along, tracking_paper_across, tracking_improved_along, tracking_improved_across;
+  RunMetrics reacquisition, tolerance_joint, tolerance_endpoint;
+  double tolerance_predicted_mm = 0.0;
+};
+
+PaperNumbers Collect(const std::vector<PaperRun>& runs) {
+  PaperNumbers n;
+  n.impulse_joint = Find(runs, "impulse_joint").metrics;
+  n.impulse_endpoint = Find(runs, "impulse_endpoint").metrics;
+  n.load_joint = Find(runs, "load_joint").metrics;
+  n.load_endpoint = Find(runs, "load_endpoint").metrics;
+  n.tracking_paper_along = Find(runs, "tracking_paper_along").metrics;
+  n.tracking_paper_across = Find(runs, "tracking_paper_across").metrics;
+  n.tracking_improved_along = Find(runs, "tracking_improved_along").metrics;
+  n.tracking_improved_across = Find(runs, "tracking_improved_across").metrics;
+  n.reacquisition = Find(runs, "reacquisition").metrics;
+  n.tolerance_joint = Find(runs, "tolerance_joint").metrics;
+  n.tolerance_endpoint = Find(runs, "tolerance_endpoint").metrics;
+  n.tolerance_predicted_mm = PredictedToleranceMiss(Find(runs, "tolerance_joint").loaded) * 1e3;
+  return n;
+}
+
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string Fmt(double x, int digits = 2) {
@@ -111,14 +136,10 @@ double PredictedToleranceMiss(const Scenario& s) {
 }
 
 std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_factor) {
-  const auto& ij = Find(runs, "impulse_joint").metrics;
-  const auto& ie = Find(runs, "impulse_endpoint").metrics;
-  const auto& lj = Find(runs, "load_joint").metrics;
-  const auto& le = Find(runs, "load_endpoint").metrics;
-  const auto& tp = Find(runs, "tracking_paper_along").metrics;
-  const auto& ta = Find(runs, "tracking_improved_along").metrics;
-  const auto& tc = Find(runs, "tracking_improved_across").metrics;
-  const auto& re = Find(runs, "reacquisition").metrics;
+  const PaperNumbers n = Collect(runs);
+  const auto &ij = n.impulse_joint, &ie = n.impulse_endpoint, &lj = n.load_joint, &le = n.load_endpoint;
+  const auto &tp = n.tracking_paper_along, &ta = n.tracking_improved_along, &tc = n.tracking_improved_across;
+  const auto& re = n.reacquisition;
   // "improved" reports the worse of the two directions
   const bool across_worse = tc.steady_error_constant_mm > ta.steady_error_constant_mm;
   const auto& worse = across_worse ? tc : ta;
@@ -136,26 +157,19 @@ std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_
                         {"lost_at_s", Num(re.lost_at_s >= 0 ? re.lost_at_s : NAN)},
                         {"reacquired_at_s", Num(re.reacquired_at_s >= 0 ? re.reacquired_at_s : NAN)},
                         {"final_error_mm", Num(re.final_error_mm)}};
-  const auto& tj = Find(runs, "tolerance_joint");
-  j["tolerance"] = {{"joint_miss_mm", Num(tj.metrics.final_error_mm)},
-                    {"joint_predicted_miss_mm", Num(PredictedToleranceMiss(tj.loaded) * 1e3)},
-                    {"endpoint_final_error_mm", Num(Find(runs, "tolerance_endpoint").metrics.final_error_mm)}};
+  j["tolerance"] = {{"joint_miss_mm", Num(n.tolerance_joint.final_error_mm)},
+                    {"joint_predicted_miss_mm", Num(n.tolerance_predicted_mm)},
+                    {"endpoint_final_error_mm", Num(n.tolerance_endpoint.final_error_mm)}};
   j["realtime_factor"] = realtime_factor;
   return j.dump(2) + "\n";
 }
 
 std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, double wall_s) {
-  const auto& ij = Find(runs, "impulse_joint").metrics;
-  const auto& ie = Find(runs, "impulse_endpoint").metrics;
-  const auto& lj = Find(runs, "load_joint").metrics;
-  const auto& le = Find(runs, "load_endpoint").metrics;
-  const auto& tp = Find(runs, "tracking_paper_along").metrics;
-  const auto& tpx = Find(runs, "tracking_paper_across").metrics;
-  const auto& ta = Find(runs, "tracking_improved_along").metrics;
-  const auto& tc = Find(runs, "tracking_improved_across").metrics;
-  const auto& re = Find(runs, "reacquisition").metrics;
-  const auto& tj = Find(runs, "tolerance_joint");
-  const auto& te = Find(runs, "tolerance_endpoint").metrics;
+  const PaperNumbers n = Collect(runs);
+  const auto &ij = n.impulse_joint, &ie = n.impulse_endpoint, &lj = n.load_joint, &le = n.load_endpoint;
+  const auto &tp = n.tracking_paper_along, &tpx = n.tracking_paper_across;
+  const auto &ta = n.tracking_improved_along, &tc = n.tracking_improved_across;
+  const auto &re = n.reacquisition, &te = n.tolerance_endpoint;
   std::ostringstream o;
   o << "# Koren & Shoham (1987), section 4, reproduced by beamguide\n\n"
     << "Every run is image-in-loop: a Bullet arm with a 6 Hz flexible link, a steering mirror with a "
@@ -186,7 +200,7 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << " s) |\n"
     << "| | final error | within 0.1 mm | " << Fmt(re.final_error_mm, 3) << " mm |\n"
     << "| section 2: tolerances (links +1 mm, joint-2 zero +0.5 deg) | joint control miss (predicted) | - | "
-    << Fmt(tj.metrics.final_error_mm) << " mm (" << Fmt(PredictedToleranceMiss(tj.loaded) * 1e3) << " mm) |\n"
+    << Fmt(n.tolerance_joint.final_error_mm) << " mm (" << Fmt(n.tolerance_predicted_mm) << " mm) |\n"
     << "| | endpoint control final error | within 0.1 mm | " << Fmt(te.final_error_mm, 3) << " mm |\n\n"
     << "Real-time factor of the image-in-loop runs: " << Fmt(rtf, 1) << " simulated seconds per wall second; "
     << "all runs took " << Fmt(wall_s, 1) << " s of wall time.\n\n"
