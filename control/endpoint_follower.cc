@@ -15,6 +15,7 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(ki_y_per_s2, "follower.ki_y_per_s2");
   RequireInRange(feedforward_gain, 0.0, 2.0, "follower.feedforward_gain");
   RequirePositive(max_integral_m_s, "follower.max_integral_m_s");
+  RequireNonNegative(integral_deadband_m, "follower.integral_deadband_m");
   RequireNonNegative(damping_gain_x_per_s, "follower.damping_gain_x_per_s");
   RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
   RequirePositive(deflection_highpass_hz, "follower.deflection_highpass_hz");
@@ -128,7 +129,9 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
-    integral_m_ += e * p.period_s;
+    const double d = p.integral_deadband_m;
+    const Eigen::Vector2d outside(e.x() - std::clamp(e.x(), -d, d), e.y() - std::clamp(e.y(), -d, d));
+    integral_m_ += outside * p.period_s;
     for (int i = 0; i < 2; ++i) {
       if (ki[i] > 0.0) {
         const double bound = p.max_integral_m_s / ki[i];

@@ -47,7 +47,10 @@
 // P + I. Near the mode the command is (kp - g) e: the joint moves with the tip
 // error, not against it. Near theta2 = 0 / pi the inverse is replaced
 // by damped least squares (control/damped_inverse.h) and `near_singular` is set.
-// The integrator stops while the output is limited (anti-windup).
+// The integrator stops while the output is limited (anti-windup), and, with
+// integral_deadband_m > 0, integrates only the part of the error outside the
+// dead band: with backlash and Coulomb friction in the joint an integrator
+// that never rests drives a stick-slip limit cycle ("hunting").
 #pragma once
 
 #include <Eigen/Core>
@@ -76,6 +79,7 @@ class EndpointFollower {
     double ki_y_per_s2 = 0.0;
     double feedforward_gain = 0.0;   // 0: no feed-forward of the beam velocity, 1: full
     double max_integral_m_s = 0.25;  // clamp on each integral term's contribution (m/s)
+    double integral_deadband_m = 0.0;  // errors inside +-this are not integrated (stops stick-slip hunting)
     double damping_gain_x_per_s = 0.0;   // deflection feedback g (0: the paper's law)
     double damping_gain_y_per_s = 0.0;
     double deflection_highpass_hz = 1.0;
@@ -100,6 +104,7 @@ class EndpointFollower {
       v("ki_y_per_s2", ki_y_per_s2);
       v("feedforward_gain", feedforward_gain);
       v("max_integral_m_s", max_integral_m_s);
+      v("integral_deadband_m", integral_deadband_m);
       v("damping_gain_x_per_s", damping_gain_x_per_s);
       v("damping_gain_y_per_s", damping_gain_y_per_s);
       v("deflection_highpass_hz", deflection_highpass_hz);

@@ -3,18 +3,19 @@
 # Along link 2 (stiff): proportional. Across it (the flexible axis, 6 Hz
 # mode): deflection feedback through a band-pass at the mode, which makes the
 # joint move WITH the tip error near 6 Hz and against it below
-# (control/endpoint_follower.h), plus a small integral against stiction.
-# Tuned on this plant by sweeps (see docs/paper_results.md): the backlash and
-# the motor's Coulomb friction make the loop hunt within about +-0.05 mm, so
-# steady errors vary from run to run configuration by tens of micrometres.
+# (control/endpoint_follower.h). Tuned on this plant by sweeps: with the
+# joint-2 backlash and the motor's Coulomb friction, an outer integral or a
+# larger deflection gain makes the loop hunt (stick-slip limit cycles of
+# 0.05-0.3 mm); this setting does not, and the drive's own speed-loop
+# integral removes the static error.
 base: koren1987_base.yaml
 controller:
   mode: endpoint
   follower:
     kp_x_per_s: 30
     kp_y_per_s: 10
-    ki_y_per_s2: 5
-    damping_gain_y_per_s: 30
+    ki_y_per_s2: 0
+    damping_gain_y_per_s: 15
     deflection_estimator: bandpass
     mode_hz: 6.0
     bandpass_q: 1.0

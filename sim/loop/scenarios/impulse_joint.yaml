@@ -7,5 +7,5 @@ guidance:
     segments:
       - {type: dwell, duration_s: 3.0}
 disturbances:
-  - {type: impulse, time_s: 0.5, impulse_n_s: [0.0, 0.05], frame: tool}
+  - {type: impulse, time_s: 0.5, impulse_n_s: [0.0, 0.08], frame: tool}
 metrics: {event_time_s: 0.5}

@@ -19,9 +19,6 @@ arm:
     # error under joint control, small enough that 5 N under joint control
     # stays at the paper's ~0.6 mm (0.60 link + 0.04 half dead band + 0.03 gear)
     backlash_deg: 0.006
-    # a speed loop with weak integral action, like an analogue servo amplifier;
-    # with the preset's 3000 N m/rad endpoint control hunts in the backlash
-    velocity_integral_gain_n_m_per_rad: 300
     # endpoint control reads only the paper's coarse 512-count encoder
     encoder: {counts_per_rev: 512}
 guidance:

@@ -12,5 +12,5 @@ guidance:
       - {type: line, to_m: [0.42, 0.66], speed_m_per_s: 0.1, accel_m_per_s2: 0.5}
       - {type: dwell, duration_s: 1.0}
 controller:
-  follower: {kp_y_per_s: 20, ki_y_per_s2: 20, damping_gain_y_per_s: 10, feedforward_gain: 1.0}
+  follower: {feedforward_gain: 1.0}
 metrics: {event_time_s: 0.2, steady_window_s: [2.5, 3.0]}

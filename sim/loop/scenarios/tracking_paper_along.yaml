@@ -12,5 +12,14 @@ guidance:
       - {type: dwell, duration_s: 0.3}
       - {type: velocity_step, direction_deg: 90, speed_m_per_s: 0.1, accel_m_per_s2: 0, duration_s: 2.2}
 controller:
-  follower: {kp_x_per_s: 200, kp_y_per_s: 10, ki_y_per_s2: 0, damping_gain_y_per_s: 30}
+  # per-axis proportional gains; the flexible axis keeps a little deflection
+  # feedback to stay stable. The joint acceleration limit of 10 rad/s^2 stands
+  # for the 1987 drives: it is what makes the error grow while the beam
+  # accelerates (the paper's ~2 mm); with 60 rad/s^2 the peak is 0.84 mm.
+  follower:
+    kp_x_per_s: 200
+    kp_y_per_s: 14
+    ki_y_per_s2: 0
+    damping_gain_y_per_s: 5
+    limits: {max_accel1_rad_s2: 10, max_accel2_rad_s2: 10}
 metrics: {event_time_s: 0.3, accel_window_s: [0.3, 0.5], constant_window_s: [1.5, 2.5]}

@@ -21,14 +21,14 @@ RunMetrics RunPaperScenario(const std::string& name) {
 }
 
 // Section 4.1: joint control rings for about the paper's 1.2 s (measured
-// 1.01 s); endpoint control settles faster by more than the paper's ratio
-// 1.2 / 0.75 = 1.6 (measured 0.40 s, ratio 2.5) and ends without the
-// backlash's steady error (measured 0.006 mm against 0.017 mm).
+// 1.14 s); endpoint control settles faster by more than the paper's ratio
+// 1.2 / 0.75 = 1.6 (measured 0.42 s, ratio 2.7) and ends without the
+// backlash's steady error (measured 0.007 mm against 0.024 mm).
 TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   const RunMetrics joint = RunPaperScenario("impulse_joint");
   const RunMetrics endpoint = RunPaperScenario("impulse_endpoint");
-  EXPECT_GT(joint.settle_time_s, 0.9);
-  EXPECT_LT(joint.settle_time_s, 1.5);
+  EXPECT_GT(joint.settle_time_s, 1.0);
+  EXPECT_LT(joint.settle_time_s, 1.4);
   ASSERT_TRUE(std::isfinite(endpoint.settle_time_s));
   EXPECT_GE(joint.settle_time_s / endpoint.settle_time_s, 1.6);
   EXPECT_LT(endpoint.steady_error_mm, 0.02);
@@ -36,22 +36,20 @@ TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
 }
 
 // Section 4.2: 5 N along the flexible axis. Joint control: 0.6 +- 0.1 mm
-// (measured 0.69: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
-// control pulls the tip back; the target is under 0.05 mm, beamguide
-// measures 0.25 mm at 2.5-3 s because the loop hunts in the backlash and the
-// motor's stiction (a known shortfall), so this asserts a third of joint control.
+// (measured 0.68: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
+// control pulls the tip back under 0.05 mm (measured 0.026 mm at 2.5-3 s).
 TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
   const RunMetrics joint = RunPaperScenario("load_joint");
   const RunMetrics endpoint = RunPaperScenario("load_endpoint");
   EXPECT_NEAR(joint.steady_error_mm, 0.6, 0.1);
-  EXPECT_LT(endpoint.steady_error_mm, joint.steady_error_mm / 2.5);
+  EXPECT_LT(endpoint.steady_error_mm, 0.05);
 }
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
-// along link 2: about 1 to 3 mm while accelerating (measured 1.29) and 0.3 to
-// 0.7 mm at constant speed (measured 0.67; paper: 2 and 0.5 mm). The
+// along link 2: about 1 to 3 mm while accelerating (measured 1.13) and 0.3 to
+// 0.7 mm at constant speed (measured 0.68; paper: 2 and 0.5 mm). The
 // improved law (integral + announced velocity as feed-forward) stays under
-// 0.05 mm at constant speed in both directions (measured 0.030 and 0.005).
+// 0.05 mm at constant speed in both directions (measured 0.004 and 0.047).
 TEST(PaperExperiments, TrackingTheMovingBeam) {
   const RunMetrics paper = RunPaperScenario("tracking_paper_along");
   EXPECT_GT(paper.peak_error_accel_mm, 1.0);
@@ -68,7 +66,7 @@ TEST(PaperExperiments, TrackingTheMovingBeam) {
 
 // Section 4.4: the beam is cut during a move; the arm carries on through
 // Eq. (2) with the coarse theta2 and estimated theta1, the beam is found at
-// the final location and endpoint control ends within 0.1 mm (measured 0.061).
+// the final location and endpoint control ends within 0.1 mm (measured 0.007).
 TEST(PaperExperiments, ReacquiresTheBeamAndEndsOnTarget) {
   const RunMetrics m = RunPaperScenario("reacquisition");
   EXPECT_EQ(m.losses, 1);
@@ -80,13 +78,13 @@ TEST(PaperExperiments, ReacquiresTheBeamAndEndsOnTarget) {
 }
 
 // Section 2: links 1 mm long and joint 2's zero 0.5 deg off. Joint control
-// misses by what the geometry predicts (measured 5.95 mm against 5.63 mm);
-// endpoint control does not care: within 0.1 mm (measured 0.075 mm).
+// misses by what the geometry predicts (measured 5.63 mm against 5.63 mm);
+// endpoint control does not care: within 0.1 mm (measured 0.026 mm).
 TEST(PaperExperiments, ToleranceErrorsHurtJointControlOnly) {
   const Scenario joint = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/tolerance_joint.yaml");
   const double predicted_mm = PredictedToleranceMiss(joint) * 1e3;
   const RunMetrics jm = ComputeMetrics(joint, RunScenario(joint));
-  EXPECT_NEAR(jm.final_error_mm, predicted_mm, 0.1 * predicted_mm);
+  EXPECT_NEAR(jm.final_error_mm, predicted_mm, 0.05 * predicted_mm);
   EXPECT_LT(RunPaperScenario("tolerance_endpoint").final_error_mm, 0.1);
 }
 
