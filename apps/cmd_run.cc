@@ -8,6 +8,10 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "common/config_reader.h"
+#include "data/csv.h"
+#include "data/dataset_writer.h"
+#include "sim/optics/camera_renderer.h"
 #include "sim/loop/closed_loop.h"
 #include "sim/loop/run_folder.h"
 #include "sim/loop/run_metrics.h"
@@ -20,9 +24,33 @@ struct RunOptions {
   std::string scenario;
   std::string out;
   std::vector<std::string> overrides;
+  std::string record;
   bool no_plots = false;
   bool quiet = false;
 };
+
+// A dataset writer for the run's camera frames, with the loop's state as extra columns.
+std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const std::string& folder) {
+  if (s.sensor_type != "camera") {
+    throw ConfigError(s.source + ": --record needs sensor.type camera (got " + s.sensor_type + ")");
+  }
+  sim::CameraRenderer::Params cam;
+  LoadParams(s.sensor_params, s.source + ": sensor.camera", cam);
+  const sim::CameraRenderer renderer(cam);
+  data::DatasetManifest m;
+  m.width_px = cam.camera.width_px;
+  m.height_px = cam.camera.height_px;
+  m.bit_depth = cam.bit_depth;
+  m.camera = cam.camera;
+  m.gain_e_per_adu = cam.gain_e_per_adu;
+  m.black_level_adu = cam.black_level_adu;
+  m.read_noise_e = cam.read_noise_e;
+  m.has_truth = true;
+  m.extra_columns = {"theta1_rad", "theta2_rad", "beam_x_m", "beam_y_m", "mode"};
+  m.conditions.push_back({"run", {{"background_e_per_px", renderer.background_e()}, {"read_noise_e", cam.read_noise_e}}});
+  m.provenance = {{"generator", "beamguide run"}, {"scenario", s.source}, {"seed", std::to_string(s.seed)}};
+  return std::make_unique<data::DatasetWriter>(folder, m);
+}
 
 void PrintMetric(const char* name, double value, const char* unit) {
   if (std::isfinite(value)) std::printf("  %-26s %10.4f %s\n", name, value, unit);
@@ -34,7 +62,19 @@ int Run(const RunOptions& o) {
     if (!o.quiet) std::fprintf(stderr, "\r%s: %3.0f%%", scenario.name.c_str(), 100.0 * f);
     if (!o.quiet && f >= 1.0) std::fprintf(stderr, "\n");
   };
-  const sim::RunResult result = sim::RunScenario(scenario, progress);
+  std::unique_ptr<data::DatasetWriter> recorder;
+  sim::RecordSink record;
+  if (!o.record.empty()) {
+    recorder = MakeRecorder(scenario, o.record);
+    record = [&recorder](const vision::ImageFrame& f, const vision::SpotTruth& t, const sim::FrameContext& c) {
+      recorder->Append(f, &t, {data::FormatDouble(c.q1_rad), data::FormatDouble(c.q2_rad),
+                               data::FormatDouble(c.beam_x_m), data::FormatDouble(c.beam_y_m), c.mode},
+                       "run");
+    };
+  }
+  const sim::RunResult result = sim::RunScenario(scenario, progress, record);
+  if (recorder) std::fprintf(stderr, "recorded %lld frames into %s\n", static_cast<long long>(recorder->Finish()),
+                             o.record.c_str());
   const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
   sim::WriteRunFolder(o.out, scenario, result, m);
   if (!o.no_plots) sim::PlotRunFolder(o.out);
@@ -60,6 +100,7 @@ const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its r
   app.add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", o->out, "Run folder to write")->required();
   app.add_option("--set", o->overrides, "Override a scenario key: key.path=value (repeatable)");
+  app.add_option("--record", o->record, "Also record every camera frame with its ground truth into this dataset folder");
   app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots");
   app.add_flag("--quiet", o->quiet, "No progress line");
   return [o]() { return Run(*o); };

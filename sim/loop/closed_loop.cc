@@ -49,7 +49,7 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
 
 }  // namespace
 
-RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const FrameSink& frame_sink) {
+RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record) {
   const auto wall_start = Clock::now();
   RunResult result;
   LoopTiming& timing = result.timing;
@@ -80,7 +80,12 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const Rng run_rng(s.seed);
   auto sensor = MakeSensorChain(s.sensor_type, s.sensor_params, s.detector_name, s.detector_params,
                                 run_rng.Split("sensor"), s.source);
-  if (frame_sink) sensor->set_frame_sink(frame_sink);
+  FrameContext context;  // updated after every physics step, read by the recorder
+  if (record) {
+    sensor->set_frame_sink([&record, &context](const vision::ImageFrame& f, const vision::SpotTruth& t) {
+      record(f, t, context);
+    });
+  }
   const DetectorGeometry detector_geometry = sensor->geometry();
 
   // the controller: what a real controller has
@@ -222,6 +227,13 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
       plant.Step();
       const ArmState after = plant.State();
       physics += Seconds(p0, Clock::now());
+      if (record) {
+        context.q1_rad = after.q_rad[0];
+        context.q2_rad = after.q_rad[1];
+        context.beam_x_m = manipulator.landing_W().x();
+        context.beam_y_m = manipulator.landing_W().y();
+        context.mode = endpoint_mode ? control::ToString(supervisor.mode()) : "joint";
+      }
       sensor->OnPhysicsStep(t_step + h, h, IntersectBeam(ray, after.X_WT, detector_geometry));
     }
     timing.physics_s += physics;

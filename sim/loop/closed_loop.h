@@ -65,9 +65,18 @@ struct RunResult {
   LoopTiming timing;
 };
 
+// The loop's state when a camera frame finished, for recording it.
+struct FrameContext {
+  double q1_rad = 0.0, q2_rad = 0.0;      // true joint angles
+  double beam_x_m = 0.0, beam_y_m = 0.0;  // where the beam lands on the work plane
+  std::string mode;                       // supervisor mode, or "joint"
+};
+using RecordSink =
+    std::function<void(const vision::ImageFrame&, const vision::SpotTruth&, const FrameContext&)>;
+
 // Runs a scenario to its end. `progress(fraction)` is called now and then.
-// `frame_sink` (optional) receives every rendered camera frame with its truth.
+// `record` (optional) receives every rendered camera frame with its truth.
 RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress = {},
-                      const FrameSink& frame_sink = {});
+                      const RecordSink& record = {});
 
 }  // namespace beamguide::sim

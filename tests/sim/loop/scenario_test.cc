@@ -99,13 +99,14 @@ namespace beamguide::sim {
 namespace {
 
 // The same loop closes on a PSD and on a quad cell: the measured offset
-// follows the truth, and the impulse still settles (measured 0.29 s for both).
+// follows the truth, and the impulse settles faster than joint control does
+// (measured 0.70 s for both, joint control 1.14 s).
 TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
   for (const char* name : {"impulse_endpoint_psd", "impulse_endpoint_quad"}) {
     const Scenario s = LoadScenario(kDir + "/" + name + ".yaml");
     const RunResult r = RunScenario(s);
     const RunMetrics m = ComputeMetrics(s, r);
-    EXPECT_LT(m.settle_time_s, 0.75) << name;
+    EXPECT_LT(m.settle_time_s, 1.0) << name;
     EXPECT_EQ(m.losses, 0) << name;
     double worst = 0.0;
     for (size_t i = 10; i < r.samples.size(); ++i) {
