@@ -12,6 +12,7 @@ void JointFeedbackController::Params::Validate() const {
   RequirePositive(max_tool_speed_m_s, "joint_control.max_tool_speed_m_s");
   RequirePositive(max_tool_accel_m_s2, "joint_control.max_tool_accel_m_s2");
   RequirePositive(kq_hold_per_s, "joint_control.kq_hold_per_s");
+  RequireNonNegative(arrive_tolerance_m, "joint_control.arrive_tolerance_m");
   limits.Validate();
   singularity.Validate();
 }
@@ -36,8 +37,10 @@ JointFeedbackController::Output JointFeedbackController::MoveTo(const Eigen::Vec
   out.distance_m = error.norm();
   // speed: proportional near the target, capped by the cruise speed and by
   // the speed from which the arm can still stop in the remaining distance
-  const double speed = std::min({p.kp_world_per_s * out.distance_m, p.max_tool_speed_m_s,
-                                 std::sqrt(2.0 * p.max_tool_accel_m_s2 * out.distance_m)});
+  const double speed = out.distance_m <= p.arrive_tolerance_m
+                           ? 0.0
+                           : std::min({p.kp_world_per_s * out.distance_m, p.max_tool_speed_m_s,
+                                       std::sqrt(2.0 * p.max_tool_accel_m_s2 * out.distance_m)});
   out.v_W_m_s = out.distance_m > 0.0 ? Eigen::Vector2d(error * (speed / out.distance_m)) : Eigen::Vector2d::Zero();
   return Resolve(out, q_meas);
 }

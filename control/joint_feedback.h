@@ -27,6 +27,9 @@ class JointFeedbackController {
     double max_tool_speed_m_s = 0.15;   // cruise speed while moving autonomously
     double max_tool_accel_m_s2 = 1.0;   // deceleration used for the approach profile
     double kq_hold_per_s = 40.0;        // joint-space hold gain
+    double arrive_tolerance_m = 0.0;    // MoveTo: closer than this counts as arrived (speed 0);
+                                        // set it above the encoders' resolution at the tip, or
+                                        // the quantised position makes the command chatter
     JointLimits limits;
     SingularityParams singularity;
 
@@ -38,6 +41,7 @@ class JointFeedbackController {
       v("max_tool_speed_m_s", max_tool_speed_m_s);
       v("max_tool_accel_m_s2", max_tool_accel_m_s2);
       v("kq_hold_per_s", kq_hold_per_s);
+      v("arrive_tolerance_m", arrive_tolerance_m);
       v.Child("limits", limits);
       v.Child("singularity", singularity);
     }

@@ -66,7 +66,7 @@ TEST(PaperExperiments, TrackingTheMovingBeam) {
 
 // Section 4.4: the beam is cut during a move; the arm carries on through
 // Eq. (2) with the coarse theta2 and estimated theta1, the beam is found at
-// the final location and endpoint control ends within 0.1 mm (measured 0.007).
+// the final location and endpoint control ends within 0.1 mm (measured 0.033).
 TEST(PaperExperiments, ReacquiresTheBeamAndEndsOnTarget) {
   const RunMetrics m = RunPaperScenario("reacquisition");
   EXPECT_EQ(m.losses, 1);
