@@ -144,6 +144,32 @@ TEST(EndpointFollower, StaysBoundedAndReportsNearTheSingularity) {
   EXPECT_FALSE(follower.Step(in).near_singular);
 }
 
+// Deflection feedback: at the mode frequency the band-pass estimate is -e,
+// so the commanded tool velocity along the flexible axis is (kp - g) e: with
+// g > kp the joint moves WITH the tip error. At low frequency it is kp e.
+TEST(EndpointFollower, DeflectionFeedbackReversesTheLawAtTheModeOnly) {
+  EndpointFollower::Params p;
+  p.kp_y_per_s = 10.0;
+  p.damping_gain_y_per_s = 30.0;
+  p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
+  auto ratio_at = [&](double f_hz) {
+    EndpointFollower follower(p);
+    const double w = 2 * M_PI * f_hz;
+    double s = 0, ee = 0;
+    const int n0 = static_cast<int>(20 / f_hz / kDt), n = static_cast<int>(10 / f_hz / kDt);
+    for (int k = 0; k < n0 + n; ++k) {
+      EndpointFollower::Input in;
+      in.encoder2_count = 128;  // theta2 = 90 deg
+      in.offset_T_m = {0.0, 1e-4 * std::sin(w * k * kDt)};
+      const auto out = follower.Step(in);
+      if (k >= n0) s += out.v_T_m_s.y() * in.offset_T_m.y(), ee += in.offset_T_m.y() * in.offset_T_m.y();
+    }
+    return s / ee;  // in-phase gain from e_y to v_y
+  };
+  EXPECT_NEAR(ratio_at(6.0), 10.0 - 30.0, 0.3);
+  EXPECT_NEAR(ratio_at(0.1), 10.0, 0.3);
+}
+
 TEST(EndpointFollower, BadParametersNameTheField) {
   auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
     try {
