@@ -2,6 +2,8 @@
 // (DESIGN.md section 7), and the key metrics on stdout.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -58,9 +60,12 @@ void PrintMetric(const char* name, double value, const char* unit) {
 
 int Run(const RunOptions& o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  // a progress line on a terminal; in a log only the start and the end
+  const bool tty = isatty(fileno(stderr));
   auto progress = [&](double f) {
-    if (!o.quiet) std::fprintf(stderr, "\r%s: %3.0f%%", scenario.name.c_str(), 100.0 * f);
-    if (!o.quiet && f >= 1.0) std::fprintf(stderr, "\n");
+    if (o.quiet) return;
+    if (tty) std::fprintf(stderr, "\r%s: %3.0f%%%s", scenario.name.c_str(), 100.0 * f, f >= 1.0 ? "\n" : "");
+    else if (f == 0.0 || f >= 1.0) std::fprintf(stderr, "%s: %s\n", scenario.name.c_str(), f >= 1.0 ? "done" : "running");
   };
   std::unique_ptr<data::DatasetWriter> recorder;
   sim::RecordSink record;
