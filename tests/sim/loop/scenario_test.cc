@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <sys/wait.h>
 #include <fstream>
 #include <string>
 
@@ -116,6 +118,29 @@ TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
     }
     EXPECT_LT(worst, 0.03e-3) << name;
   }
+}
+
+}  // namespace
+}  // namespace beamguide::sim
+
+namespace beamguide::sim {
+namespace {
+
+// The command line: a bad key is exit 2 with one line naming key and file,
+// and no run folder is left behind.
+TEST(RunCommand, BadScenarioExitsTwoNamingTheKey) {
+  const std::string bad = WriteTemp("bad_cli.yaml", "base: " + kDir + "/impulse_endpoint.yaml\ncolour: red\n");
+  const std::string out = ::testing::TempDir() + "cli_run_out";
+  const std::string log = ::testing::TempDir() + "cli_run.log";
+  const std::string cmd = std::string(BEAMGUIDE_CLI) + " run " + bad + " --out " + out + " --no-plots > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("colour"), std::string::npos) << text;
+  EXPECT_NE(text.find("bad_cli.yaml"), std::string::npos) << text;
+  std::ifstream metrics(out + "/metrics.json");
+  EXPECT_FALSE(metrics.good());
 }
 
 }  // namespace
