@@ -27,22 +27,6 @@ class Biquad {
     return f;
   }
 
-  // Second-order high-pass H(s) = s^2 / (s^2 + (w/Q) s + w^2) (Q = 0.7071:
-  // Butterworth). Its zero gain at DC applies twice: it also removes a ramp.
-  static Biquad HighPass(double cutoff_hz, double q, double period_s) {
-    const double w = 2.0 * M_PI * cutoff_hz;
-    const double k = w / std::tan(w * period_s / 2.0);
-    const double a = w / q;
-    const double d = k * k + a * k + w * w;
-    Biquad f;
-    f.b0_ = k * k / d;
-    f.b1_ = -2.0 * k * k / d;
-    f.b2_ = k * k / d;
-    f.a1_ = 2.0 * (w * w - k * k) / d;
-    f.a2_ = (k * k - a * k + w * w) / d;
-    return f;
-  }
-
   // Direct form II transposed.
   double Step(double x) {
     const double y = b0_ * x + s1_;

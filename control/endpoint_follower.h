@@ -14,49 +14,26 @@
 //
 // Flexible axis: deflection feedback. The sensor sits at the tip of a lightly
 // damped link driven at its hub (a non-collocated pair). With the hub velocity
-// v as input, the tip deflection d obeys d'' + 2 z w d' + w^2 d = -v', and the
-// proportional term alone feeds -kp d' back: it REMOVES damping (unstable for
-// kp > ~2 z w, 3.5 /s on the koren1987 arm). Commanding v = +g d instead (the
-// hub moves WITH the tip's deflection) adds damping g. d is not measured, but
-// the tip offset is, and the hub's own motion is known from what we commanded:
-//   d_hat = HP( integral(v_beam - v_hub_model) dt - e )
-// where v_hub_model is the commanded tool velocity J_T qd through the velocity
-// loop's lag, and the high-pass (deflection_highpass_hz, below the mode)
-// removes the drift of that open-loop integral (backlash, speed error, the
-// beam's unannounced motion). It is second order on purpose: when the link
-// stands still in the backlash while the law commands a constant speed v, the
-// integral ramps, and a first-order high-pass would turn that ramp into a
-// constant d_hat = -v / w_c that cancels the proportional term (the arm stalls
-// short of the beam); a second-order one rejects the ramp too. With
-// backlash_model_m > 0 the model passes the commanded (motor-side) motion
-// through a play operator of that width, so motor travel inside the dead band
-// is not mistaken for link motion. A low-pass (deflection_lowpass_hz) keeps the
-// higher modes and pixel noise out. Then
-//   v_i += damping_gain_i d_hat_i,
-// which gives the closed-loop mode a damping of about 2 z w + g - kp. A
-// one-mode model (6 Hz, z = 0.047, 1.6 ms sensing delay) settles an impulse into
-// 0.12 mm in 0.21 s with kp = 20, g = 40 against 1.14 s with the joints held.
-//
-// That "hub-model" estimator trusts the hub to do what was commanded. Backlash
-// breaks that trust at low speed (the motor crosses the dead band while the
-// link stands still) and the drifting estimate then pushes the wrong way. The
-// default "bandpass" estimator needs no hub model: near the mode the tip error
-// is the deflection (the hub hardly moves at 6 Hz), so
+// v prescribed, the tip deflection d obeys d'' + 2 z w d' + w^2 d = -v', so the
+// proportional term feeds -kp d' back and removes damping; commanding v = +g d
+// (the hub moves WITH the deflection) adds it. d is not measured, but near the
+// mode the tip error is the deflection, so
 //   d_hat = -BP(e),  BP a unity-gain band-pass at mode_hz with quality bandpass_q,
-// and at low frequency, where backlash and friction live, the law is plain
-// P + I. Near the mode the command is (kp - g) e: the joint moves with the tip
-// error, not against it. Near theta2 = 0 / pi the inverse is replaced
-// by damped least squares (control/damped_inverse.h) and `near_singular` is set.
-// The integrator stops while the output is limited (anti-windup), and, with
-// integral_deadband_m > 0, integrates only the part of the error outside the
-// dead band: with backlash and Coulomb friction in the joint an integrator
-// that never rests drives a stick-slip limit cycle ("hunting").
+//   v_i  += damping_gain_i d_hat_i.
+// Near the mode the command is (kp - g) e: the joint moves with the tip error,
+// not against it; at low frequency, where backlash and friction live, the law
+// stays plain P + I. (On the koren1987 plant the drive's speed loop is soft, so
+// the prescribed-hub picture is pessimistic: what the term mostly buys there is
+// a joint that breaks out of stiction after an impulse; see sim/loop/scenarios/
+// endpoint_control.yaml for the gains and their limits.)
+//
+// Near theta2 = 0 / pi the inverse is replaced by damped least squares
+// (control/damped_inverse.h) and `near_singular` is set. The integrator stops
+// while the output is limited (anti-windup).
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <string>
-
 #include "control/biquad.h"
 #include "control/damped_inverse.h"
 #include "control/encoder.h"
@@ -79,16 +56,10 @@ class EndpointFollower {
     double ki_y_per_s2 = 0.0;
     double feedforward_gain = 0.0;   // 0: no feed-forward of the beam velocity, 1: full
     double max_integral_m_s = 0.25;  // clamp on each integral term's contribution (m/s)
-    double integral_deadband_m = 0.0;  // errors inside +-this are not integrated (stops stick-slip hunting)
     double damping_gain_x_per_s = 0.0;   // deflection feedback g (0: the paper's law)
     double damping_gain_y_per_s = 0.0;
-    double deflection_highpass_hz = 1.0;
-    double deflection_lowpass_hz = 30.0;
-    double hub_lag_s = 0.003;            // model of the joint velocity loop's time constant
-    std::string deflection_estimator = "bandpass";  // "bandpass" or "hub-model" (see above)
     double mode_hz = 6.0;                // band-pass centre: the link's first mode
     double bandpass_q = 1.0;
-    double backlash_model_m = 0.0;       // hub-model: joint-2 dead band seen at the tip (m)
     JointLimits limits;
     SingularityParams singularity;
 
@@ -104,16 +75,10 @@ class EndpointFollower {
       v("ki_y_per_s2", ki_y_per_s2);
       v("feedforward_gain", feedforward_gain);
       v("max_integral_m_s", max_integral_m_s);
-      v("integral_deadband_m", integral_deadband_m);
       v("damping_gain_x_per_s", damping_gain_x_per_s);
       v("damping_gain_y_per_s", damping_gain_y_per_s);
-      v("deflection_highpass_hz", deflection_highpass_hz);
-      v("deflection_lowpass_hz", deflection_lowpass_hz);
-      v("hub_lag_s", hub_lag_s);
-      v("deflection_estimator", deflection_estimator);
       v("mode_hz", mode_hz);
       v("bandpass_q", bandpass_q);
-      v("backlash_model_m", backlash_model_m);
       v.Child("limits", limits);
       v.Child("singularity", singularity);
     }
@@ -151,16 +116,9 @@ class EndpointFollower {
   TrigTable table_;
   Eigen::Vector2d integral_m_ = Eigen::Vector2d::Zero();  // integral of e, m*s
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
-  // deflection estimator state
-  Eigen::Vector2d hub_velocity_model_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d hub_minus_beam_m_ = Eigen::Vector2d::Zero();  // link-side hub minus beam
-  Eigen::Vector2d motor_side_m_ = Eigen::Vector2d::Zero();      // motor-side hub (before the play)
-  Eigen::Vector2d link_side_m_ = Eigen::Vector2d::Zero();       // after the backlash play
-  Eigen::Vector2d beam_m_ = Eigen::Vector2d::Zero();            // integral of the beam velocity
-  Biquad highpass_x_, highpass_y_;
-  Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
-  bool estimator_started_ = false;
+  // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;
+  Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace beamguide::control

@@ -36,10 +36,14 @@ Eigen::Matrix2d JacobianWorld(const TwoLinkGeometry& g, const Eigen::Vector2d& q
 }
 
 Eigen::Matrix2d JacobianTool(const TwoLinkGeometry& g, double theta2_rad) {
+  return JacobianTool(g, std::sin(theta2_rad), std::cos(theta2_rad));
+}
+
+Eigen::Matrix2d JacobianTool(const TwoLinkGeometry& g, double s2, double c2) {
   const double l1 = g.link1_length_m, l2 = g.link2_length_m;
   Eigen::Matrix2d j;
-  j << l1 * std::sin(theta2_rad), 0.0,  //
-      l2 + l1 * std::cos(theta2_rad), l2;
+  j << l1 * s2, 0.0,  //
+      l2 + l1 * c2, l2;
   return j;
 }
 

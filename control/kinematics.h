@@ -45,6 +45,8 @@ bool InverseKinematics(const TwoLinkGeometry& g, const Eigen::Vector2d& p_W, Elb
 
 Eigen::Matrix2d JacobianWorld(const TwoLinkGeometry& g, const Eigen::Vector2d& q);
 Eigen::Matrix2d JacobianTool(const TwoLinkGeometry& g, double theta2_rad);
+// Same from sin and cos of theta2 (e.g. from the encoder's look-up table).
+Eigen::Matrix2d JacobianTool(const TwoLinkGeometry& g, double s2, double c2);
 
 // Eq. (1): joint speeds from the tool-point velocity expressed in T. Needs only
 // sin and cos of theta2 (no theta1: no joint-1 encoder). Not defined at s2 = 0.

@@ -40,17 +40,5 @@ TEST(Biquad, BandPassHasUnityGainAndZeroPhaseAtItsCentre) {
   EXPECT_LT(g, 0.04);  // the low frequencies where backlash and friction live are left alone
 }
 
-// The hub-model estimator's high-pass rejects a constant and a ramp: a
-// second-order filter's steady output for a ramp input is zero.
-TEST(Biquad, SecondOrderHighPassRejectsConstantsAndRamps) {
-  Biquad hp = Biquad::HighPass(1.0, M_SQRT1_2, kDt);
-  double y = 0.0;
-  for (int k = 0; k < 20000; ++k) y = hp.Step(3.0 + 0.5 * k * kDt);  // 16 s of a ramp
-  EXPECT_NEAR(y, 0.0, 1e-6);
-  double g, ph;
-  Response(Biquad::HighPass(1.0, M_SQRT1_2, kDt), 6.0, &g, &ph);
-  EXPECT_NEAR(g, 1.0, 0.03);  // passes the 6 Hz mode
-}
-
 }  // namespace
 }  // namespace beamguide::control

@@ -16,6 +16,5 @@ controller:
     kp_y_per_s: 10
     ki_y_per_s2: 0
     damping_gain_y_per_s: 15
-    deflection_estimator: bandpass
     mode_hz: 6.0
     bandpass_q: 1.0
