@@ -241,8 +241,9 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
   }
 
   for (const auto& e : supervisor.events()) {
-    result.events.push_back({e.time_s, "mode", std::string(control::ToString(e.from)) + " -> " +
-                                                   control::ToString(e.to) + ": " + e.reason});
+    result.events.push_back({e.time_s, "mode",
+                             std::string(control::ToString(e.from)) + " -> " + control::ToString(e.to) + ": " + e.reason,
+                             static_cast<int>(e.from), static_cast<int>(e.to)});
   }
   std::stable_sort(result.events.begin(), result.events.end(),
                    [](const LoopEvent& a, const LoopEvent& b) { return a.time_s < b.time_s; });

@@ -51,6 +51,8 @@ struct LoopEvent {
   double time_s = 0.0;
   std::string kind;    // mode switch, disturbance, ...
   std::string detail;
+  int from_mode = -1;  // kind "mode": the control::SupervisorMode values of the switch
+  int to_mode = -1;
 };
 
 struct LoopTiming {

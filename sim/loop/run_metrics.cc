@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/supervisor.h"
 #include "sim/loop/metrics.h"
 
 namespace beamguide::sim {
@@ -41,14 +42,16 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
           : kNaN;
   m.final_error_mm = en.back() * 1e3;
   // losses and re-acquisitions, from the mode switches
+  constexpr int kTracking = static_cast<int>(control::SupervisorMode::kTracking);
+  constexpr int kLost = static_cast<int>(control::SupervisorMode::kLost);
   for (const auto& e : r.events) {
     if (e.kind != "mode") continue;
-    if (e.detail.rfind("tracking -> lost", 0) == 0) {
+    if (e.from_mode == kTracking && e.to_mode == kLost) {
       ++m.losses;
       if (m.lost_at_s < 0.0) m.lost_at_s = e.time_s;
       m.reacquired = false;
     }
-    if (e.detail.find("-> tracking") != std::string::npos) {
+    if (e.to_mode == kTracking) {
       m.reacquired = true;
       if (m.lost_at_s >= 0.0 && m.reacquired_at_s < 0.0) m.reacquired_at_s = e.time_s;
     }
