@@ -1,6 +1,7 @@
 #include "common/config_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -120,8 +121,18 @@ std::string ParamsLoader::Describe(const YAML::Node& node) {
   return out.c_str();
 }
 
+YAML::Node ShortestDouble(double value) {
+  if (!std::isfinite(value)) return YAML::Node(value);
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return YAML::Node(std::string(buf));
+}
+
 void ParamsSaver::Angle(const char* key_deg, double field_rad) {
-  node_[key_deg] = field_rad * 180.0 / kPi;
+  node_[key_deg] = ShortestDouble(field_rad * 180.0 / kPi);
 }
 
 }  // namespace beamguide

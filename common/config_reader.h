@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <set>
 #include <string>
 #include <vector>
@@ -66,11 +67,23 @@ class ParamsLoader {
   std::set<std::string> known_;
 };
 
+// A YAML scalar for a double with the fewest digits that read back exactly
+// (0.0008, not yaml-cpp's 0.00080000000000000004).
+YAML::Node ShortestDouble(double value);
+
 class ParamsSaver {
  public:
   template <class T>
   void operator()(const char* key, const T& field) {
     node_[key] = field;
+  }
+  void operator()(const char* key, double field) { node_[key] = ShortestDouble(field); }
+  template <std::size_t N>
+  void operator()(const char* key, const std::array<double, N>& field) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (double x : field) seq.push_back(ShortestDouble(x));
+    seq.SetStyle(YAML::EmitterStyle::Flow);
+    node_[key] = seq;
   }
   void Angle(const char* key_deg, double field_rad);
   template <class P>

@@ -195,8 +195,8 @@ YAML::Node Scenario::Resolved() const {
   YAML::Node out;
   out["name"] = name;
   out["seed"] = seed;
-  out["duration_s"] = duration_s;
-  out["control_period_s"] = control_period_s;
+  out["duration_s"] = ShortestDouble(duration_s);
+  out["control_period_s"] = ShortestDouble(control_period_s);
   YAML::Node arm_node = SaveParams(arm);
   arm_node["preset"] = arm_preset;
   out["arm"] = arm_node;

@@ -24,6 +24,22 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
   return path;
 }
 
+// Largest distance between a found measurement and the true offset one tick
+// earlier (the measurement is up to 1.1 ms old: exposure + readout).
+double WorstMeasurementError(const RunResult& r, int* found = nullptr) {
+  double worst = 0.0;
+  int n = 0;
+  for (size_t i = 10; i < r.samples.size(); ++i) {
+    const auto& row = r.samples[i];
+    if (!row.meas_found) continue;
+    ++n;
+    const auto& then = r.samples[i - 1];
+    worst = std::fmax(worst, std::hypot(row.meas_x_m - then.true_x_m, row.meas_y_m - then.true_y_m));
+  }
+  if (found) *found = n;
+  return worst;
+}
+
 void ExpectConfigError(const std::string& path, const std::vector<std::string>& overrides,
                        const std::vector<std::string>& needles) {
   try {
@@ -68,7 +84,12 @@ TEST(Scenario, SameSeedGivesIdenticalOutput) {
   };
   EXPECT_EQ(slurp(a + "/timeseries.csv"), slurp(b + "/timeseries.csv"));
   EXPECT_EQ(slurp(a + "/events.csv"), slurp(b + "/events.csv"));
-  EXPECT_FALSE(slurp(a + "/config.yaml").empty());
+  // the resolved config.yaml is itself a scenario that reproduces the run
+  const Scenario again = LoadScenario(a + "/config.yaml");
+  const std::string c = ::testing::TempDir() + "run_c";
+  const RunResult r4 = RunScenario(again);
+  WriteRunFolder(c, again, r4, ComputeMetrics(again, r4));
+  EXPECT_EQ(slurp(a + "/timeseries.csv"), slurp(c + "/timeseries.csv"));
   // a different seed changes the camera noise, hence the measurements
   const Scenario s2 = LoadScenario(kDir + "/impulse_endpoint.yaml", {"duration_s=1.0", "seed=2"});
   const RunResult r3 = RunScenario(s2);
@@ -80,25 +101,11 @@ TEST(Scenario, SameSeedGivesIdenticalOutput) {
 TEST(Scenario, MeasuredOffsetFollowsTheTrueOffset) {
   const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"duration_s=1.5"});
   const RunResult r = RunScenario(s);
-  double worst = 0.0;
   int found = 0;
-  for (size_t i = 10; i < r.samples.size(); ++i) {
-    const auto& row = r.samples[i];
-    if (!row.meas_found) continue;
-    ++found;
-    // the measurement is up to 1.1 ms old (exposure + readout): compare with the truth then
-    const auto& then = r.samples[i - 1];
-    worst = std::fmax(worst, std::hypot(row.meas_x_m - then.true_x_m, row.meas_y_m - then.true_y_m));
-  }
+  EXPECT_LT(WorstMeasurementError(r, &found), 0.03e-3);
   EXPECT_GT(found, static_cast<int>(r.samples.size()) - 20);
-  EXPECT_LT(worst, 0.03e-3);
 }
 
-}  // namespace
-}  // namespace beamguide::sim
-
-namespace beamguide::sim {
-namespace {
 
 // The same loop closes on a PSD and on a quad cell: the measured offset
 // follows the truth, and the impulse settles faster than joint control does
@@ -110,21 +117,10 @@ TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
     const RunMetrics m = ComputeMetrics(s, r);
     EXPECT_LT(m.settle_time_s, 1.0) << name;
     EXPECT_EQ(m.losses, 0) << name;
-    double worst = 0.0;
-    for (size_t i = 10; i < r.samples.size(); ++i) {
-      if (!r.samples[i].meas_found) continue;
-      worst = std::fmax(worst, std::hypot(r.samples[i].meas_x_m - r.samples[i - 1].true_x_m,
-                                          r.samples[i].meas_y_m - r.samples[i - 1].true_y_m));
-    }
-    EXPECT_LT(worst, 0.03e-3) << name;
+    EXPECT_LT(WorstMeasurementError(r), 0.03e-3) << name;
   }
 }
 
-}  // namespace
-}  // namespace beamguide::sim
-
-namespace beamguide::sim {
-namespace {
 
 // The command line: a bad key is exit 2 with one line naming key and file,
 // and no run folder is left behind.
