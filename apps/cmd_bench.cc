@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/sweep.h"
 #include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
@@ -30,14 +31,6 @@
 #include "vision/spot_detector.h"
 
 namespace beamguide::apps {
-
-// Defined in cmd_record.cc.
-using SweepFrameSink =
-    std::function<void(const vision::ImageFrame&, const vision::SpotTruth&, const std::string& condition)>;
-data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string& where, std::int64_t seed_override,
-                                  int frames_override, const std::function<void(const data::DatasetManifest&)>& begin,
-                                  const SweepFrameSink& sink);
-YAML::Node StandardSweep();
 
 namespace {
 

@@ -24,6 +24,7 @@
 #include <iostream>
 
 #include "apps/command.h"
+#include "apps/sweep.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "common/rng.h"
@@ -31,14 +32,6 @@
 #include "sim/optics/camera_renderer.h"
 
 namespace beamguide::apps {
-
-// Shared with cmd_bench.cc (declared there too).
-using SweepFrameSink =
-    std::function<void(const vision::ImageFrame&, const vision::SpotTruth&, const std::string& condition)>;
-data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string& where, std::int64_t seed_override,
-                                  int frames_override, const std::function<void(const data::DatasetManifest&)>& begin,
-                                  const SweepFrameSink& sink);
-YAML::Node StandardSweep();
 
 namespace {
 
