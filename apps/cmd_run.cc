@@ -89,7 +89,8 @@ int Run(const RunOptions& o) {
   PrintMetric("steady error, flexible axis", m.steady_error_mm, "mm");
   PrintMetric("max error", m.max_error_mm, "mm");
   PrintMetric("peak error, acceleration", m.peak_error_accel_mm, "mm");
-  PrintMetric("error at constant speed", m.steady_error_constant_mm, "mm");
+  PrintMetric("lag at constant speed", m.lag_constant_mm, "mm");
+  PrintMetric("RMS error at constant speed", m.rms_error_constant_mm, "mm");
   PrintMetric("final error", m.final_error_mm, "mm");
   if (m.losses > 0) {
     std::printf("  beam lost %d time(s), first at %.3f s; %s\n", m.losses, m.lost_at_s,

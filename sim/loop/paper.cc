@@ -141,7 +141,7 @@ std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_
   const auto &tp = n.tracking_paper_along, &ta = n.tracking_improved_along, &tc = n.tracking_improved_across;
   const auto& re = n.reacquisition;
   // "improved" reports the worse of the two directions
-  const bool across_worse = tc.steady_error_constant_mm > ta.steady_error_constant_mm;
+  const bool across_worse = tc.rms_error_constant_mm > ta.rms_error_constant_mm;
   const auto& worse = across_worse ? tc : ta;
   nlohmann::json j;
   j["impulse"]["joint"] = {{"settle_time_s", Num(ij.settle_time_s)}, {"steady_error_mm", Num(ij.steady_error_mm)}};
@@ -149,9 +149,11 @@ std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_
   j["constant_load"]["joint"] = {{"steady_deviation_mm", Num(lj.steady_error_mm)}};
   j["constant_load"]["endpoint"] = {{"steady_deviation_mm", Num(le.steady_error_mm)}};
   j["tracking"]["paper_law"] = {{"peak_error_accel_mm", Num(tp.peak_error_accel_mm)},
-                                {"steady_error_mm", Num(tp.steady_error_constant_mm)}};
+                                {"steady_error_mm", Num(tp.rms_error_constant_mm)},
+                                {"lag_mm", Num(tp.lag_constant_mm)}};
   j["tracking"]["improved"] = {{"peak_error_accel_mm", Num(std::max(ta.peak_error_accel_mm, tc.peak_error_accel_mm))},
-                               {"steady_error_mm", Num(worse.steady_error_constant_mm)},
+                               {"steady_error_mm", Num(worse.rms_error_constant_mm)},
+                               {"lag_mm", Num(worse.lag_constant_mm)},
                                {"worse_direction", across_worse ? "across" : "along"}};
   j["reacquisition"] = {{"reacquired", re.reacquired},
                         {"lost_at_s", Num(re.lost_at_s >= 0 ? re.lost_at_s : NAN)},
@@ -188,13 +190,15 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << "| | deviation, endpoint control | cancelled | " << Fmt(le.steady_error_mm, 3) << " mm |\n"
     << "| 4.3 tracking 0.1 m/s (Fig. 10), 1987 law, along link 2 | peak error while accelerating | ~2 mm | "
     << Fmt(tp.peak_error_accel_mm) << " mm |\n"
-    << "| | error at constant speed | ~0.5 mm | " << Fmt(tp.steady_error_constant_mm) << " mm |\n"
-    << "| | 1987 law across link 2 (flexible axis): constant-speed error | - | " << Fmt(tpx.steady_error_constant_mm)
+    << "| | error at constant speed: lag (mean) / RMS | ~0.5 mm | " << Fmt(tp.lag_constant_mm) << " / "
+    << Fmt(tp.rms_error_constant_mm) << " mm |\n"
+    << "| | 1987 law across link 2 (flexible axis): constant-speed RMS error | - | " << Fmt(tpx.rms_error_constant_mm)
     << " mm" << (tpx.losses ? " (beam lost)" : "") << " |\n"
-    << "| | improved law (integral + feed-forward), along: peak / constant | - | " << Fmt(ta.peak_error_accel_mm)
-    << " / " << Fmt(ta.steady_error_constant_mm, 3) << " mm |\n"
-    << "| | improved law, across: peak / constant | - | " << Fmt(tc.peak_error_accel_mm) << " / "
-    << Fmt(tc.steady_error_constant_mm, 3) << " mm |\n"
+    << "| | improved law (integral + feed-forward), along: peak / lag / RMS at constant speed | - | "
+    << Fmt(ta.peak_error_accel_mm) << " / " << Fmt(ta.lag_constant_mm, 3) << " / " << Fmt(ta.rms_error_constant_mm, 3)
+    << " mm |\n"
+    << "| | improved law, across: peak / lag / RMS at constant speed | - | " << Fmt(tc.peak_error_accel_mm) << " / "
+    << Fmt(tc.lag_constant_mm, 3) << " / " << Fmt(tc.rms_error_constant_mm, 3) << " mm |\n"
     << "| 4.4 re-acquisition (Fig. 11) | beam found again, endpoint control takes over | yes | "
     << (re.reacquired ? "yes" : "no") << " (lost " << Fmt(re.lost_at_s) << " s, back " << Fmt(re.reacquired_at_s)
     << " s) |\n"

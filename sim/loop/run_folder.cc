@@ -70,7 +70,8 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["steady_error_norm_mm"] = JsonNum(m.steady_error_norm_mm);
   j["max_error_mm"] = JsonNum(m.max_error_mm);
   j["peak_error_accel_mm"] = JsonNum(m.peak_error_accel_mm);
-  j["steady_error_constant_mm"] = JsonNum(m.steady_error_constant_mm);
+  j["lag_constant_mm"] = JsonNum(m.lag_constant_mm);
+  j["rms_error_constant_mm"] = JsonNum(m.rms_error_constant_mm);
   j["final_error_mm"] = JsonNum(m.final_error_mm);
   j["losses"] = m.losses;
   j["reacquired"] = m.reacquired;

@@ -35,7 +35,9 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
   m.peak_error_accel_mm = p.accel_window_s[0] >= 0.0
                               ? PeakAbsOver(t, en, p.accel_window_s[0], p.accel_window_s[1]) * 1e3
                               : kNaN;
-  m.steady_error_constant_mm =
+  m.rms_error_constant_mm =
+      p.constant_window_s[0] >= 0.0 ? RmsOver(t, en, p.constant_window_s[0], p.constant_window_s[1]) * 1e3 : kNaN;
+  m.lag_constant_mm =
       p.constant_window_s[0] >= 0.0
           ? std::hypot(MeanOver(t, ex, p.constant_window_s[0], p.constant_window_s[1]),
                        MeanOver(t, ey, p.constant_window_s[0], p.constant_window_s[1])) * 1e3

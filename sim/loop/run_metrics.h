@@ -14,7 +14,8 @@ struct RunMetrics {
   double steady_error_norm_mm = 0.0; // |mean e| (both axes) over the steady window
   double max_error_mm = 0.0;         // max |e| after event_time_s
   double peak_error_accel_mm = 0.0;  // max |e| in the acceleration window (NaN if none)
-  double steady_error_constant_mm = 0.0;  // |mean e| in the constant-speed window (NaN if none)
+  double lag_constant_mm = 0.0;         // |mean e| in the constant-speed window: the tracking lag (NaN if none)
+  double rms_error_constant_mm = 0.0;   // RMS of |e| there: lag and vibration together (NaN if none)
   double final_error_mm = 0.0;       // |e| at the end
   int losses = 0;                    // tracking -> lost transitions
   bool reacquired = false;           // back to tracking after the last loss

@@ -47,19 +47,26 @@ TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
 // along link 2: about 1 to 3 mm while accelerating (measured 1.13) and 0.3 to
-// 0.7 mm at constant speed (measured 0.68; paper: 2 and 0.5 mm). The
-// improved law (integral + announced velocity as feed-forward) stays under
-// 0.05 mm at constant speed in both directions (measured 0.004 and 0.047).
+// 0.7 mm of lag at constant speed (measured 0.68 mean, 0.89 RMS with the
+// vibration; paper: 2 and 0.5 mm). The improved law (integral + announced
+// velocity as feed-forward) removes the lag (issue target: under 0.05 mm;
+// measured 0.004 along, 0.047 across), but the flexible axis keeps vibrating
+// at about 3 Hz while the arm moves: RMS 0.20 mm along and 0.46 mm across.
+// The RMS bounds below are the measured values plus 25%: a regression guard,
+// not the issue's 0.05 mm target, which is not met for the vibration.
 TEST(PaperExperiments, TrackingTheMovingBeam) {
   const RunMetrics paper = RunPaperScenario("tracking_paper_along");
   EXPECT_GT(paper.peak_error_accel_mm, 1.0);
   EXPECT_LT(paper.peak_error_accel_mm, 3.0);
-  EXPECT_GT(paper.steady_error_constant_mm, 0.3);
-  EXPECT_LT(paper.steady_error_constant_mm, 0.7);
+  EXPECT_GT(paper.lag_constant_mm, 0.3);
+  EXPECT_LT(paper.lag_constant_mm, 0.7);
   EXPECT_EQ(paper.losses, 0);
-  for (const char* name : {"tracking_improved_along", "tracking_improved_across"}) {
+  const std::pair<const char*, double> improved_runs[] = {{"tracking_improved_along", 0.25},
+                                                         {"tracking_improved_across", 0.58}};
+  for (const auto& [name, rms_bound_mm] : improved_runs) {
     const RunMetrics improved = RunPaperScenario(name);
-    EXPECT_LT(improved.steady_error_constant_mm, 0.05) << name;
+    EXPECT_LT(improved.lag_constant_mm, 0.05) << name;
+    EXPECT_LT(improved.rms_error_constant_mm, rms_bound_mm) << name;
     EXPECT_EQ(improved.losses, 0) << name;
   }
 }
