@@ -3,6 +3,7 @@
 // the benchmark table reproducible with the same seed.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -46,9 +47,11 @@ struct Result {
 };
 
 // runs `beamguide ARGS` and returns its exit code, stdout and stderr
+// ctest runs each test in its own process, two at a time: the capture files
+// carry the process id so that concurrent tests never share one.
 Result Cli(const std::string& args) {
   static int n = 0;
-  const fs::path tmp = fs::temp_directory_path() / "beamguide_data_cli";
+  const fs::path tmp = fs::temp_directory_path() / ("beamguide_data_cli_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   const std::string o = (tmp / ("out" + std::to_string(++n))).string();
   const std::string e = o + ".err";
