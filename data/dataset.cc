@@ -16,6 +16,14 @@ const std::vector<std::string>& CoreColumns() {
   return columns;
 }
 
+const char* ToString(FrameStorage storage) { return storage == FrameStorage::kRaw ? "raw" : "png"; }
+
+FrameStorage ParseFrameStorage(const std::string& text, const std::string& key) {
+  if (text == "png") return FrameStorage::kPng;
+  if (text == "raw") return FrameStorage::kRaw;
+  throw ConfigError(key + " must be png or raw (got '" + text + "')");
+}
+
 double DatasetCondition::Get(const std::string& key, double fallback) const {
   for (const auto& [k, v] : values) {
     if (k == key) return v;
@@ -39,6 +47,7 @@ std::string DatasetManifest::ToYaml() const {
   out << YAML::Key << "width_px" << YAML::Value << width_px;
   out << YAML::Key << "height_px" << YAML::Value << height_px;
   out << YAML::Key << "bit_depth" << YAML::Value << bit_depth;
+  out << YAML::Key << "frame_storage" << YAML::Value << ToString(frame_storage);
   out << YAML::Key << "pixel_pitch_m" << YAML::Value << pixel_pitch_m;
   out << YAML::Key << "gain_e_per_adu" << YAML::Value << gain_e_per_adu;
   out << YAML::Key << "black_level_adu" << YAML::Value << black_level_adu;
@@ -100,7 +109,7 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   }
   if (!root.IsMap()) throw InputError(where + ": expected a YAML map");
   static const std::set<std::string> known = {
-      "format", "format_version", "sensor", "width_px", "height_px", "bit_depth", "pixel_pitch_m",
+      "format", "format_version", "sensor", "width_px", "height_px", "bit_depth", "frame_storage", "pixel_pitch_m",
       "gain_e_per_adu", "black_level_adu", "read_noise_e", "camera", "units", "has_truth", "extra_columns", "conditions",
       "provenance", "frame_count", "complete"};
   for (const auto& kv : root) {
@@ -114,9 +123,10 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   }
   DatasetManifest m;
   m.format_version = Read<int>(root, "format_version", where, true, 0);
-  if (m.format_version != kFormatVersion) {
+  if (m.format_version < kOldestFormatVersion || m.format_version > kFormatVersion) {
     throw InputError(where + ": format_version " + std::to_string(m.format_version) +
-                     " is not supported (this build reads " + std::to_string(kFormatVersion) + ")");
+                     " is not supported (this build reads " + std::to_string(kOldestFormatVersion) + " to " +
+                     std::to_string(kFormatVersion) + ")");
   }
   m.sensor = Read<std::string>(root, "sensor", where, false, "camera");
   if (m.sensor != "camera") throw InputError(where + ": sensor '" + m.sensor + "' is not an imaging sensor");
@@ -125,6 +135,18 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   if (m.width_px < 1 || m.height_px < 1) throw InputError(where + ": width_px and height_px must be >= 1");
   m.bit_depth = Read<int>(root, "bit_depth", where, true, 0);
   if (m.bit_depth < 1 || m.bit_depth > 16) throw InputError(where + ": bit_depth must be in 1..16");
+  // version 1 knew only PNG frames; version 2 names the storage
+  if (root["frame_storage"]) {
+    if (m.format_version < 2) throw InputError(where + ": key 'frame_storage' needs format_version 2");
+    const std::string storage = Read<std::string>(root, "frame_storage", where, false, "png");
+    try {
+      m.frame_storage = ParseFrameStorage(storage, "key 'frame_storage'");
+    } catch (const ConfigError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  } else if (m.format_version >= 2) {
+    throw InputError(where + ": missing key 'frame_storage' (required from format_version 2)");
+  }
   m.pixel_pitch_m = Read<double>(root, "pixel_pitch_m", where, false, 0.0);
   m.gain_e_per_adu = Read<double>(root, "gain_e_per_adu", where, false, 1.0);
   if (!(m.gain_e_per_adu > 0.0)) throw InputError(where + ": gain_e_per_adu must be > 0");

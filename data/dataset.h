@@ -1,7 +1,8 @@
 // The recorded-dataset format (data/FORMAT.md): a folder holding
 //   manifest.yaml  what the frames are (sensor, size, bit depth, camera, truth, provenance)
 //   frames.csv     one row per frame: index, time, file, condition, truth, extra columns
-//   frames/        lossless PNG files (16-bit for 16-bit frames)
+//   frames/        lossless PNG files (16-bit for 16-bit frames), or
+//   frames.raw     the raw frame container (data/raw_frames.h), per manifest frame_storage
 // This header holds the manifest value type and the fixed column names shared
 // by the writer (dataset_writer.h) and the reader (frame_source.h).
 #pragma once
@@ -16,7 +17,10 @@
 
 namespace beamguide::data {
 
-inline constexpr int kFormatVersion = 1;
+// Version 2 added frame_storage (raw container); readers still read version 1
+// (always PNG frames). Writers write version 2.
+inline constexpr int kFormatVersion = 2;
+inline constexpr int kOldestFormatVersion = 1;
 inline constexpr const char* kManifestFile = "manifest.yaml";
 inline constexpr const char* kFramesCsv = "frames.csv";
 inline constexpr const char* kFramesDir = "frames";
@@ -24,6 +28,15 @@ inline constexpr const char* kFramesDir = "frames";
 // The columns every frames.csv starts with, in this order. Truth cells are
 // empty when the dataset has no ground truth.
 const std::vector<std::string>& CoreColumns();
+
+// Where a dataset keeps its pixels.
+enum class FrameStorage {
+  kPng,  // frames/NNNNNN.png, one lossless PNG per frame (any tool reads them)
+  kRaw,  // frames.raw, fixed-size little-endian frames appended to one file (fast to write)
+};
+const char* ToString(FrameStorage storage);
+// "png" or "raw"; anything else is a ConfigError naming `key`.
+FrameStorage ParseFrameStorage(const std::string& text, const std::string& key);
 
 // A named set of conditions (the parameters a synthetic sweep varied), e.g.
 // {"spot_sigma_px": 1.5, "signal_e": 2000, "background_e_per_px": 10, "read_noise_e": 5}.
@@ -40,7 +53,8 @@ struct DatasetManifest {
   std::string sensor = "camera";         // only imaging sensors are stored as frames
   int width_px = 128;
   int height_px = 128;
-  int bit_depth = 16;                    // significant bits per pixel (8..16)
+  int bit_depth = 16;                    // significant bits per pixel (1..16)
+  FrameStorage frame_storage = FrameStorage::kPng;  // PNG files or the raw container
   double pixel_pitch_m = 0.0;            // sensor pixel pitch; 0 = unknown
   vision::CameraModel::Params camera;    // detector-plane geometry (metres per pixel etc.)
   double gain_e_per_adu = 1.0;           // photo-electrons per pixel count

@@ -31,25 +31,35 @@ DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest, Param
   }
   manifest_.camera.width_px = manifest_.width_px;
   manifest_.camera.height_px = manifest_.height_px;
+  manifest_.format_version = kFormatVersion;
   manifest_.frame_count = 0;
   manifest_.complete = false;
 
   // refuse to mix with an existing dataset
   std::error_code ec;
   const fs::path dir(folder_);
-  if (!params_.overwrite &&
-      (fs::exists(dir / kManifestFile, ec) || fs::exists(dir / kFramesCsv, ec))) {
+  if (!params_.overwrite && (fs::exists(dir / kManifestFile, ec) || fs::exists(dir / kFramesCsv, ec) ||
+                             fs::exists(dir / kRawFramesFile, ec))) {
     throw InputError(folder_ + ": already holds a dataset (refusing to overwrite)");
   }
-  fs::create_directories(dir / kFramesDir, ec);
+  fs::create_directories(dir, ec);
   if (ec) throw InputError(folder_ + ": cannot create folder: " + ec.message());
-  if (params_.overwrite) {
+  if (params_.overwrite) {  // the old frames of either storage go
     for (const auto& entry : fs::directory_iterator(dir / kFramesDir, ec)) fs::remove(entry.path(), ec);
+    fs::remove(dir / kRawFramesFile, ec);
+  }
+  if (manifest_.frame_storage == FrameStorage::kPng) {
+    fs::create_directories(dir / kFramesDir, ec);
+    if (ec) throw InputError(folder_ + ": cannot create folder " + kFramesDir + ": " + ec.message());
   }
 
   // provisional manifest: claims no frames
   WriteFileAtomic((dir / kManifestFile).string(), manifest_.ToYaml());
 
+  if (manifest_.frame_storage == FrameStorage::kRaw) {
+    raw_ = std::make_unique<RawFrameWriter>((dir / kRawFramesFile).string(), manifest_.width_px,
+                                            manifest_.height_px, manifest_.bit_depth);
+  }
   const std::string csv_path = (dir / kFramesCsv).string();
   csv_ = std::fopen(csv_path.c_str(), "wb");
   if (!csv_) throw InputError("cannot open " + csv_path + " for writing");
@@ -109,27 +119,18 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
   }
   if (!IsPlainCell(condition)) throw InputError(what + ": condition id is not a plain CSV cell");
 
-  // the row, fully formatted now
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(queued_));
-  Job job;
-  job.file = std::string(kFramesDir) + "/" + name;
-  std::string& r = job.row;
-  r = std::to_string(frame.index) + "," + FormatDouble(frame.time_s) + "," + job.file + "," + condition;
-  if (manifest_.has_truth) {
-    const vision::SpotTruth& t = *truth;
-    r += std::string(",") + (t.beam_on ? "1" : "0") + "," + (t.on_active_area ? "1" : "0");
-    for (double v : {t.u_px, t.v_px, t.x_m, t.y_m, t.signal_e, t.sigma_u_px, t.sigma_v_px, t.incidence_rad}) {
-      r += "," + FormatDouble(v);
-    }
-  } else {
-    r += ",,,,,,,,,,";
-  }
   for (const auto& e : extras) {
     if (!IsPlainCell(e)) throw InputError(what + ": extra value '" + e + "' is not a plain CSV cell");
-    r += "," + e;
   }
-  r += "\n";
+  // the row is formatted by the writing thread (a dozen shortest-exact doubles cost microseconds)
+  Job job;
+  job.slot = queued_;
+  job.index = frame.index;
+  job.time_s = frame.time_s;
+  job.has_truth = manifest_.has_truth;
+  if (manifest_.has_truth) job.truth = *truth;
+  job.extras = extras;
+  job.condition = condition;
   ++queued_;
 
   if (!params_.background) {
@@ -149,18 +150,45 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
   cv_.notify_all();
 }
 
+std::string DatasetWriter::FormatRow(const Job& job, const std::string& file) const {
+  std::string r = std::to_string(job.index) + "," + FormatDouble(job.time_s) + "," + file + "," + job.condition;
+  if (job.has_truth) {
+    const vision::SpotTruth& t = job.truth;
+    r += std::string(",") + (t.beam_on ? "1" : "0") + "," + (t.on_active_area ? "1" : "0");
+    for (double v : {t.u_px, t.v_px, t.x_m, t.y_m, t.signal_e, t.sigma_u_px, t.sigma_v_px, t.incidence_rad}) {
+      r += "," + FormatDouble(v);
+    }
+  } else {
+    r += ",,,,,,,,,,";
+  }
+  for (const auto& e : job.extras) r += "," + e;
+  r += "\n";
+  return r;
+}
+
 void DatasetWriter::WriteJob(const Job& job) {
-  // the frame first, closed, and only then its row: a row never names a partial
-  // PNG (a crash mid-frame leaves at most an orphan file no row points to)
-  const fs::path final_path = fs::path(folder_) / job.file;
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", job.image, png, png_flags_)) throw InputError("cannot encode " + final_path.string());
-  std::FILE* f = std::fopen(final_path.c_str(), "wb");
-  if (!f) throw InputError("cannot open " + final_path.string() + " for writing");
-  const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
-  if (std::fclose(f) != 0 || !ok) throw InputError("cannot write " + final_path.string());
+  // the frame first, whole, and only then its row: a row never names a partial
+  // frame (a crash mid-frame leaves at most an orphan PNG or a torn tail of
+  // frames.raw that no row points to)
+  std::string file;
+  if (raw_) {
+    const std::int64_t slot = raw_->Append(job.image);  // flushed
+    file = std::string(kRawFramesFile) + "#" + std::to_string(slot);
+  } else {
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(job.slot));
+    file = std::string(kFramesDir) + "/" + name;
+    const fs::path final_path = fs::path(folder_) / file;
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", job.image, png, png_flags_)) throw InputError("cannot encode " + final_path.string());
+    std::FILE* f = std::fopen(final_path.c_str(), "wb");
+    if (!f) throw InputError("cannot open " + final_path.string() + " for writing");
+    const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
+    if (std::fclose(f) != 0 || !ok) throw InputError("cannot write " + final_path.string());
+  }
   // then its row, flushed
-  if (std::fputs(job.row.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
+  const std::string row = FormatRow(job, file);
+  if (std::fputs(row.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
     throw InputError("cannot append to " + (fs::path(folder_) / kFramesCsv).string());
   }
   ++written_;
@@ -205,6 +233,7 @@ std::int64_t DatasetWriter::Finish() {
   }
   finished_ = true;
   RethrowWorkerError();
+  if (raw_) raw_->Close();
   manifest_.frame_count = written_;
   manifest_.complete = true;
   WriteFileAtomic((fs::path(folder_) / kManifestFile).string(), manifest_.ToYaml());

@@ -2,6 +2,7 @@
 //
 //   data::DatasetManifest m;                 // size, bit depth, camera, truth, extras
 //   m.width_px = m.height_px = 128; m.has_truth = true;
+//   m.frame_storage = data::FrameStorage::kRaw;   // or kPng (one PNG per frame)
 //   m.extra_columns = {"theta1_rad", "theta2_rad", "beam_x_m", "beam_y_m", "mode"};
 //   data::DatasetWriter writer("out/run1.dataset", m);
 //   for (...) writer.Append(frame, &truth, {FormatDouble(q1), ..., "endpoint"});
@@ -9,13 +10,16 @@
 //
 // Order of writes, so that a crash never leaves a manifest claiming frames that
 // are not there: the manifest is written first with frame_count 0 and complete:
-// false; each frame's PNG is written and closed, and only then is its
-// frames.csv row appended and flushed; Finish() replaces the manifest
-// atomically (write then rename) with the row count and complete: true. After a
-// crash every row of frames.csv names a whole PNG and readers recover them.
+// false; each frame's pixels are written (its PNG written and closed, or its
+// bytes appended to frames.raw and flushed), and only then is its frames.csv
+// row appended and flushed; Finish() replaces the manifest atomically (write
+// then rename) with the row count and complete: true. After a crash every row
+// of frames.csv names a whole frame and readers recover them; a torn frame at
+// the end of frames.raw is named by no row.
 //
-// PNG encoding and file writes run on a background thread by default (bounded
-// queue), so a recorded closed-loop run pays about one image copy per frame.
+// Encoding, row formatting and file writes run on a background thread by
+// default (bounded queue), so a recorded closed-loop run pays about one image
+// copy per frame.
 #pragma once
 
 #include <condition_variable>
@@ -23,12 +27,14 @@
 #include <cstdio>
 #include <deque>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "data/dataset.h"
+#include "data/raw_frames.h"
 #include "vision/image_frame.h"
 
 namespace beamguide::data {
@@ -53,9 +59,11 @@ class DatasetWriter {
     void Validate() const;
   };
 
-  // Creates `folder` (and frames/) and writes the provisional manifest. A folder
-  // that already holds a manifest.yaml or frames.csv is an InputError unless
-  // params.overwrite. `manifest.frame_count` / `complete` are ignored.
+  // Creates `folder` (and frames/ or frames.raw, per manifest.frame_storage)
+  // and writes the provisional manifest. A folder that already holds a
+  // manifest.yaml, frames.csv or frames.raw is an InputError unless
+  // params.overwrite (which also clears old frames of either storage).
+  // `manifest.frame_count`, `complete` and `format_version` are ignored.
   DatasetWriter(std::string folder, DatasetManifest manifest, Params params);
   DatasetWriter(std::string folder, DatasetManifest manifest);
   // Finishes the dataset if Finish() was not called (errors are swallowed).
@@ -78,11 +86,17 @@ class DatasetWriter {
   const std::string& folder() const { return folder_; }
 
  private:
-  struct Job {
+  struct Job {  // one frame, formatted into its row by whoever writes it
     cv::Mat image;
-    std::string row;  // everything after the file cell's position is already formatted
-    std::string file;
+    std::int64_t slot = 0;  // frame number in this dataset: PNG name or raw slot
+    std::int64_t index = 0;
+    double time_s = 0.0;
+    bool has_truth = false;
+    vision::SpotTruth truth;
+    std::vector<std::string> extras;
+    std::string condition;
   };
+  std::string FormatRow(const Job& job, const std::string& file) const;
   void WriteJob(const Job& job);
   void WorkerLoop();
   void RethrowWorkerError();
@@ -91,6 +105,7 @@ class DatasetWriter {
   DatasetManifest manifest_;
   Params params_;
   std::FILE* csv_ = nullptr;
+  std::unique_ptr<RawFrameWriter> raw_;  // frame_storage raw
   std::int64_t queued_ = 0;
   std::int64_t written_ = 0;
   bool finished_ = false;

@@ -12,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "common/errors.h"
 #include "data/csv.h"
+#include "data/raw_frames.h"
 
 namespace beamguide::data {
 
@@ -221,11 +223,21 @@ class DatasetSource final : public FrameSource {
     }
     rec.extras.assign(cells.begin() + static_cast<std::ptrdiff_t>(CoreColumns().size()), cells.end());
 
-    // the file must stay inside the dataset folder
-    const fs::path rel(rec.file);
-    bool escapes = rec.file.empty() || rel.is_absolute() || rel.has_root_name();
+    // the pixels, from a PNG file or a slot of the raw container
+    const bool ok = m.frame_storage == FrameStorage::kRaw ? LoadRaw(rec, where) : LoadPng(rec, where);
+    if (!ok) return false;
+    rec.frame.bit_depth = m.bit_depth;
+    out = std::move(rec);
+    return true;
+  }
+
+  // `rel` (a frames.csv file cell) as a path inside the dataset folder; false
+  // (after Bad) if it is empty, absolute, has "..", or is a symlink leading out
+  bool Inside(const std::string& rel_text, const std::string& where, fs::path& full) {
+    const fs::path rel(rel_text);
+    bool escapes = rel_text.empty() || rel.is_absolute() || rel.has_root_name();
     for (const auto& part : rel) escapes = escapes || part == "..";
-    const fs::path full = folder_ / rel;
+    full = folder_ / rel;
     std::error_code ec;
     if (!escapes && fs::exists(full, ec)) {
       const fs::path canon = fs::weakly_canonical(full, ec);
@@ -233,13 +245,20 @@ class DatasetSource final : public FrameSource {
       escapes = mismatch.first != canonical_folder_.end();
     }
     if (escapes) {
-      Bad(where + ": file '" + rec.file + "' points outside the dataset folder");
+      Bad(where + ": file '" + rel_text + "' points outside the dataset folder");
       return false;
     }
     if (!fs::is_regular_file(full, ec)) {
       Bad(where + ": frame file " + full.string() + " is missing");
       return false;
     }
+    return true;
+  }
+
+  bool LoadPng(FrameRecord& rec, const std::string& where) {
+    const DatasetManifest& m = info_.manifest;
+    fs::path full;
+    if (!Inside(rec.file, where, full)) return false;
     const cv::Mat img = cv::imread(full.string(), cv::IMREAD_UNCHANGED);
     const std::string fwhere = full.string() + " (" + where + ")";
     if (img.empty()) {
@@ -261,8 +280,37 @@ class DatasetSource final : public FrameSource {
       return false;
     }
     rec.frame.image = img;
-    rec.frame.bit_depth = m.bit_depth;
-    out = std::move(rec);
+    return true;
+  }
+
+  // "frames.raw#17": slot 17 of the container frames.raw
+  bool LoadRaw(FrameRecord& rec, const std::string& where) {
+    const DatasetManifest& m = info_.manifest;
+    const std::size_t hash = rec.file.rfind('#');
+    std::int64_t slot = -1;
+    if (hash == std::string::npos || !ParseInt64(rec.file.substr(hash + 1), slot) || slot < 0) {
+      Bad(where + ": file '" + rec.file + "' does not name a frame of a raw container ('" + kRawFramesFile +
+          "#N', N >= 0)");
+      return false;
+    }
+    const std::string container = rec.file.substr(0, hash);
+    fs::path full;
+    if (!Inside(container, where, full)) return false;
+    auto it = raw_.find(container);
+    if (it == raw_.end()) {
+      try {
+        it = raw_.emplace(container, std::make_unique<RawFrameReader>(full.string(), m.width_px, m.height_px,
+                                                                       m.bit_depth)).first;
+      } catch (const InputError& e) {
+        Bad(std::string(e.what()) + " (" + where + ")");
+        return false;
+      }
+    }
+    std::string reason;
+    if (!it->second->Read(slot, rec.frame.image, reason)) {
+      Bad(full.string() + " (" + where + "): " + reason);
+      return false;
+    }
     return true;
   }
 
@@ -275,6 +323,7 @@ class DatasetSource final : public FrameSource {
   std::int64_t line_ = 0;
   std::int64_t rows_ = 0;
   bool checked_ = false;
+  std::map<std::string, std::unique_ptr<RawFrameReader>> raw_;  // open containers by file cell
 };
 
 // ---------------------------------------------------------------------------

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <cstring>
+#include <tuple>
 
 #include "common/errors.h"
 #include "data/csv.h"
@@ -74,15 +76,20 @@ void ExpectSame(const vision::SpotTruth& a, const vision::SpotTruth& b) {
   EXPECT_EQ(a.incidence_rad, b.incidence_rad);
 }
 
-class RoundTrip : public ::testing::TestWithParam<bool> {};
+// (background writer?, frame storage)
+class RoundTrip : public ::testing::TestWithParam<std::tuple<bool, FrameStorage>> {};
 
 TEST_P(RoundTrip, PixelsAndTruthComeBackBitForBit) {
-  const std::string dir = FreshDir(std::string("roundtrip") + (GetParam() ? "_bg" : "_fg"));
+  const auto [background, storage] = GetParam();
+  const std::string dir =
+      FreshDir(std::string("roundtrip") + (background ? "_bg_" : "_fg_") + ToString(storage));
   DatasetWriter::Params p;
-  p.background = GetParam();
+  p.background = background;
+  DatasetManifest manifest = TestManifest();
+  manifest.frame_storage = storage;
   Written written;
   {
-    DatasetWriter w(dir, TestManifest(), p);
+    DatasetWriter w(dir, manifest, p);
     written = WriteFrames(w, 25, 7);
     EXPECT_EQ(w.Finish(), 25);
   }
@@ -91,7 +98,15 @@ TEST_P(RoundTrip, PixelsAndTruthComeBackBitForBit) {
   EXPECT_EQ(src->info().frames, 25);
   const DatasetManifest& m = src->info().manifest;
   EXPECT_TRUE(m.complete);
+  EXPECT_EQ(m.format_version, kFormatVersion);
+  EXPECT_EQ(m.frame_storage, storage);
   EXPECT_EQ(m.bit_depth, 12);
+  // the storage is what the manifest says, and nothing else
+  EXPECT_EQ(fs::exists(fs::path(dir) / "frames.raw"), storage == FrameStorage::kRaw);
+  EXPECT_EQ(fs::exists(fs::path(dir) / "frames"), storage == FrameStorage::kPng);
+  if (storage == FrameStorage::kRaw) {  // 32-byte header + 25 frames of 32x24 uint16
+    EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 25u * 32u * 24u * 2u);
+  }
   EXPECT_EQ(m.extra_columns, TestManifest().extra_columns);
   ASSERT_EQ(m.conditions.size(), 2u);
   EXPECT_EQ(m.conditions[0].Get("spot_sigma_px", 0.0), 1.5);
@@ -113,11 +128,227 @@ TEST_P(RoundTrip, PixelsAndTruthComeBackBitForBit) {
     ASSERT_TRUE(ParseDouble(r.extras[0], q1));
     EXPECT_EQ(q1, 0.1 * static_cast<double>(i));
     EXPECT_EQ(r.extras[2], i % 2 ? "endpoint" : "joint");
+    EXPECT_EQ(r.file, storage == FrameStorage::kRaw ? "frames.raw#" + std::to_string(i)
+                                                   : "frames/0000" + std::string(i < 10 ? "0" : "") + std::to_string(i) + ".png");
   }
   EXPECT_EQ(src->skipped(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Writer, RoundTrip, ::testing::Values(false, true));
+INSTANTIATE_TEST_SUITE_P(Writer, RoundTrip,
+                         ::testing::Combine(::testing::Values(false, true),
+                                            ::testing::Values(FrameStorage::kPng, FrameStorage::kRaw)),
+                         [](const ::testing::TestParamInfo<RoundTrip::ParamType>& info) {
+                           return std::string(std::get<0>(info.param) ? "background_" : "inline_") +
+                                  ToString(std::get<1>(info.param));
+                         });
+
+// raw frames are little-endian uint16 after a 32-byte header, whatever the host
+TEST(RawFrames, ByteLayoutIsDocumented) {
+  const std::string dir = FreshDir("raw_layout");
+  DatasetManifest m;
+  m.width_px = 3;
+  m.height_px = 2;
+  m.bit_depth = 12;
+  m.frame_storage = FrameStorage::kRaw;
+  cv::Mat img = (cv::Mat_<std::uint16_t>(2, 3) << 0x0102, 0x0304, 0x0fff, 0, 1, 0x0a0b);
+  {
+    DatasetWriter w(dir, m);
+    vision::ImageFrame f;
+    f.image = img;
+    w.Append(f, nullptr);
+    w.Append(f, nullptr);
+  }
+  const std::string bytes = ReadText(fs::path(dir) / "frames.raw");
+  ASSERT_EQ(bytes.size(), 32u + 2u * 12u);
+  EXPECT_EQ(bytes.substr(0, 8), "BGRAWFR1");
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+    return v;
+  };
+  EXPECT_EQ(u32(8), 3u);   // width_px
+  EXPECT_EQ(u32(12), 2u);  // height_px
+  EXPECT_EQ(u32(16), 2u);  // bytes per pixel
+  EXPECT_EQ(u32(20), 12u); // bit depth
+  EXPECT_EQ(static_cast<unsigned char>(bytes[32]), 0x02);  // pixel (0,0) = 0x0102, low byte first
+  EXPECT_EQ(static_cast<unsigned char>(bytes[33]), 0x01);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[32 + 10]), 0x0b);  // pixel (2,1) = 0x0a0b
+  EXPECT_EQ(bytes.substr(32, 12), bytes.substr(44, 12));
+  const std::string csv = ReadText(fs::path(dir) / "frames.csv");
+  EXPECT_NE(csv.find("\n0,0,frames.raw#0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n0,0,frames.raw#1,"), std::string::npos) << csv;
+  auto all = ReadAll(*OpenFrameSource(dir));
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(cv::norm(all[1].frame.image, img, cv::NORM_INF), 0.0);
+}
+
+TEST(RawFrames, EightBitFramesTakeOneBytePerPixel) {
+  const std::string dir = FreshDir("raw_eightbit");
+  DatasetManifest m;
+  m.width_px = 8;
+  m.height_px = 4;
+  m.bit_depth = 8;
+  m.frame_storage = FrameStorage::kRaw;
+  cv::Mat img(4, 8, CV_8UC1);
+  cv::randu(img, 0, 255);
+  {
+    DatasetWriter w(dir, m);
+    vision::ImageFrame f;
+    f.image = img(cv::Rect(0, 0, 8, 4)).clone();
+    w.Append(f, nullptr);
+  }
+  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 32u);
+  FrameRecord r;
+  auto src = OpenFrameSource(dir);
+  ASSERT_TRUE(src->Next(r));
+  EXPECT_EQ(r.frame.image.type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(r.frame.image, img, cv::NORM_INF), 0.0);
+}
+
+// a crash in the middle of a raw frame: the torn tail of frames.raw and the
+// half row are never claimed; the whole frames before them read back
+TEST(RawFrames, CrashLeavesATornTailThatNoRowClaims) {
+  const std::string dir = FreshDir("raw_crash");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    DatasetWriter::Params p;
+    p.background = false;
+    DatasetManifest m = TestManifest();
+    m.frame_storage = FrameStorage::kRaw;
+    auto* w = new DatasetWriter(dir, m, p);  // never destroyed: the "crash"
+    Rng rng(3);
+    for (int i = 0; i < 7; ++i) {
+      vision::SpotTruth t;
+      w->Append(MakeSpotFrame(32, 24, 10, 10, 1.5, 500, i, rng, &t), &t, {"0", "0", "joint"});
+    }
+    std::_Exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(ReadText(fs::path(dir) / "manifest.yaml").find("frame_count: 0"), std::string::npos);
+  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 7u * 32u * 24u * 2u);
+  {  // frame 7 was being written: half its pixels, a third of its row
+    std::ofstream raw(fs::path(dir) / "frames.raw", std::ios::app | std::ios::binary);
+    raw << std::string(700, 'x');
+    std::ofstream csv(fs::path(dir) / "frames.csv", std::ios::app | std::ios::binary);
+    csv << "7,0.0056,frames.raw#7,,1,1,10";
+  }
+  std::vector<std::string> warnings;
+  ReadOptions opt;
+  opt.warn = [&](const std::string& w) { warnings.push_back(w); };
+  const auto all = ReadAll(*OpenFrameSource(dir, opt));
+  ASSERT_EQ(all.size(), 7u);
+  EXPECT_EQ(all[6].file, "frames.raw#6");
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[1].find("cut short"), std::string::npos);
+}
+
+// a complete raw dataset whose frames.raw lost its end, or whose rows point
+// where no frame is: each an InputError naming the file, the line and the frame
+class RawDamage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = FreshDir(std::string("raw_damage_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    DatasetManifest m = TestManifest();
+    m.frame_storage = FrameStorage::kRaw;
+    DatasetWriter w(dir_, m);
+    WriteFrames(w, 6, 11);
+    ASSERT_EQ(w.Finish(), 6);
+    csv_ = ReadText(fs::path(dir_) / "frames.csv");
+  }
+  std::string Error(bool skip = false, std::vector<std::string>* warnings = nullptr, std::size_t* frames = nullptr) {
+    ReadOptions opt;
+    opt.skip_bad_frames = skip;
+    opt.warn = [warnings](const std::string& w) {
+      if (warnings) warnings->push_back(w);
+    };
+    try {
+      auto all = ReadAll(*OpenFrameSource(dir_, opt));
+      if (frames) *frames = all.size();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  }
+  void ReplaceInCsv(const std::string& from, const std::string& to) {
+    std::string t = csv_;
+    t.replace(t.find(from), from.size(), to);
+    std::ofstream(fs::path(dir_) / "frames.csv", std::ios::binary | std::ios::trunc) << t;
+  }
+  std::string dir_, csv_;
+};
+
+TEST_F(RawDamage, TruncatedContainerNamesFileLineAndFrame) {
+  // frames 0..3 whole, frame 4 cut in half, frame 5 gone
+  fs::resize_file(fs::path(dir_) / "frames.raw", 32 + 4 * 32 * 24 * 2 + 700);
+  const std::string e = Error();
+  EXPECT_NE(e.find("frames.raw (" + dir_ + "/frames.csv line 6): frame 4 is cut short (a torn write): the file holds 4 whole frames"),
+            std::string::npos) << e;
+  std::vector<std::string> warnings;
+  std::size_t frames = 0;
+  EXPECT_EQ(Error(true, &warnings, &frames), "no error");
+  EXPECT_EQ(frames, 4u);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("frame 4 is cut short"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[1].find("line 7): frame 5 is past the end"), std::string::npos) << warnings[1];
+  EXPECT_NE(warnings[1].find("(skipped)"), std::string::npos);
+}
+
+TEST_F(RawDamage, ImpossibleFrameIndexNamesTheLine) {
+  ReplaceInCsv("frames.raw#3,", "frames.raw#999,");
+  EXPECT_NE(Error().find("frames.csv line 5): frame 999 is past the end: the file holds 6 whole frames"), std::string::npos)
+      << Error();
+  for (const char* bad : {"frames.raw#-1,", "frames.raw#x,", "frames.raw,", "frames.raw#,"}) {
+    ReplaceInCsv("frames.raw#3,", bad);
+    const std::string e = Error();
+    EXPECT_NE(e.find("frames.csv line 5: file '" + std::string(bad).substr(0, std::strlen(bad) - 1) +
+                     "' does not name a frame of a raw container"),
+              std::string::npos) << e;
+  }
+  ReplaceInCsv("frames.raw#3,", "../frames.raw#3,");
+  EXPECT_NE(Error().find("line 5: file '../frames.raw' points outside the dataset folder"), std::string::npos) << Error();
+  ReplaceInCsv("frames.raw#3,", "other.raw#3,");
+  EXPECT_NE(Error().find("line 5: frame file " + dir_ + "/other.raw is missing"), std::string::npos) << Error();
+}
+
+TEST_F(RawDamage, ContainerThatIsNotOursOrOfAnotherSize) {
+  {
+    std::fstream f(fs::path(dir_) / "frames.raw", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(8);
+    f.put(static_cast<char>(31));  // width 31, the manifest says 32
+  }
+  EXPECT_NE(Error().find("frames.raw: header says 31x24, 2 bytes per pixel, bit depth 12; the manifest says 32x24"),
+            std::string::npos) << Error();
+  std::ofstream(fs::path(dir_) / "frames.raw", std::ios::binary | std::ios::trunc) << "PNG junk";
+  EXPECT_NE(Error().find("frames.raw: shorter than its 32-byte header"), std::string::npos) << Error();
+  std::ofstream(fs::path(dir_) / "frames.raw", std::ios::binary | std::ios::trunc) << std::string(64, 'j');
+  EXPECT_NE(Error().find("frames.raw: not a raw frame container (bad magic)"), std::string::npos) << Error();
+}
+
+// version 1 datasets (no frame_storage key: always PNG) still read, bit for bit
+TEST(DatasetManifest, VersionOnePngDatasetsStillRead) {
+  const std::string dir = FreshDir("version1");
+  Written written;
+  {
+    DatasetWriter w(dir, TestManifest());
+    written = WriteFrames(w, 5, 2);
+  }
+  std::string manifest = ReadText(fs::path(dir) / "manifest.yaml");
+  manifest.replace(manifest.find("format_version: 2"), 17, "format_version: 1");
+  manifest.replace(manifest.find("frame_storage: png\n"), 19, "");
+  std::ofstream(fs::path(dir) / "manifest.yaml", std::ios::binary | std::ios::trunc) << manifest;
+  auto src = OpenFrameSource(dir);
+  EXPECT_EQ(src->info().manifest.format_version, 1);
+  EXPECT_EQ(src->info().manifest.frame_storage, FrameStorage::kPng);
+  const auto all = ReadAll(*src);
+  ASSERT_EQ(all.size(), 5u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(cv::norm(all[i].frame.image, written.frames[i].image, cv::NORM_INF), 0.0);
+    ExpectSame(all[i].truth, written.truths[i]);
+  }
+}
 
 TEST(DatasetWriter, EightBitFramesWithoutTruth) {
   const std::string dir = FreshDir("eightbit");
@@ -217,9 +448,19 @@ TEST(DatasetManifest, ValidationNamesFileAndKey) {
   };
   EXPECT_NE(message(good + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
   EXPECT_NE(message(good + "colour: red\n").find("x/manifest.yaml"), std::string::npos);
-  std::string v2 = good;
-  v2.replace(v2.find("format_version: 1"), 17, "format_version: 2");
-  EXPECT_NE(message(v2).find("not supported"), std::string::npos);
+  std::string v3 = good;
+  v3.replace(v3.find("format_version: 2"), 17, "format_version: 3");
+  EXPECT_NE(message(v3).find("format_version 3 is not supported (this build reads 1 to 2)"), std::string::npos);
+  std::string v1_raw = good;
+  v1_raw.replace(v1_raw.find("format_version: 2"), 17, "format_version: 1");
+  EXPECT_NE(message(v1_raw).find("key 'frame_storage' needs format_version 2"), std::string::npos);
+  std::string no_storage = good;
+  no_storage.replace(no_storage.find("frame_storage: png\n"), 19, "");
+  EXPECT_NE(message(no_storage).find("missing key 'frame_storage'"), std::string::npos);
+  std::string tape = good;
+  tape.replace(tape.find("frame_storage: png"), 18, "frame_storage: tape");
+  EXPECT_NE(message(tape).find("x/manifest.yaml: key 'frame_storage' must be png or raw (got 'tape')"), std::string::npos)
+      << message(tape);
   std::string nosize = good;
   nosize.replace(nosize.find("width_px: 32\n"), 13, "");
   EXPECT_NE(message(nosize).find("missing key 'width_px'"), std::string::npos);
