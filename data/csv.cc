@@ -1,6 +1,7 @@
 #include "data/csv.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -11,12 +12,17 @@ std::string FormatDouble(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buf[32];
-  // the shortest of %.15g .. %.17g that round-trips
+  // the shortest of %.15g .. %.17g that round-trips; std::to_chars with a
+  // precision prints exactly what printf("%.*g") prints, about 10x faster
+  // (a recorded frame's row holds a dozen doubles)
+  std::to_chars_result r{buf, std::errc()};
   for (int precision = 15; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof(buf), "%.*g", precision, value);
-    if (std::strtod(buf, nullptr) == value) break;
+    r = std::to_chars(buf, buf + sizeof(buf), value, std::chars_format::general, precision);
+    double back = 0.0;
+    std::from_chars(buf, r.ptr, back);
+    if (back == value) break;
   }
-  return buf;
+  return std::string(buf, r.ptr);
 }
 
 bool ParseDouble(const std::string& cell, double& value) {

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <chrono>
 #include <filesystem>
 
 #include "common/atomic_file.h"
@@ -15,6 +16,7 @@ namespace fs = std::filesystem;
 void DatasetWriter::Params::Validate() const {
   RequireInRange(png_compression, 0, 9, "dataset_writer.png_compression");
   if (queue_frames < 1) throw ConfigError("dataset_writer.queue_frames must be >= 1");
+  if (batch_frames < 1) throw ConfigError("dataset_writer.batch_frames must be >= 1");
 }
 
 DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest)
@@ -135,19 +137,33 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
 
   if (!params_.background) {
     job.image = img;
-    WriteJob(job);
+    std::deque<Job> one;
+    one.push_back(std::move(job));
+    WriteJobs(one);
     return;
   }
-  job.image = img.clone();
+  // copy into a recycled buffer: fresh 32 kB blocks, freed in batches by the
+  // worker, went back to the system and page-faulted on every copy
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!spare_images_.empty()) {
+      job.image = std::move(spare_images_.back());
+      spare_images_.pop_back();
+    }
+  }
+  img.copyTo(job.image);  // reallocates only if the spare's size or type differs
+  bool wake = false;
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait(lock, [&] {
-      return queue_.size() < static_cast<std::size_t>(params_.queue_frames) || worker_error_;
-    });
+    cv_.wait(lock, [&] { return pending_ < static_cast<std::size_t>(params_.queue_frames) || worker_error_; });
     if (worker_error_) std::rethrow_exception(worker_error_);
     queue_.push_back(std::move(job));
+    ++pending_;
+    // wake the worker for a full batch only: a wake-up per frame would cost
+    // a system call and a context switch per frame
+    wake = worker_idle_ && queue_.size() >= static_cast<std::size_t>(params_.batch_frames);
   }
-  cv_.notify_all();
+  if (wake) cv_.notify_all();
 }
 
 std::string DatasetWriter::FormatRow(const Job& job, const std::string& file) const {
@@ -166,57 +182,76 @@ std::string DatasetWriter::FormatRow(const Job& job, const std::string& file) co
   return r;
 }
 
-void DatasetWriter::WriteJob(const Job& job) {
-  // the frame first, whole, and only then its row: a row never names a partial
-  // frame (a crash mid-frame leaves at most an orphan PNG or a torn tail of
-  // frames.raw that no row points to)
-  std::string file;
-  if (raw_) {
-    const std::int64_t slot = raw_->Append(job.image);  // flushed
-    file = std::string(kRawFramesFile) + "#" + std::to_string(slot);
-  } else {
-    char name[32];
-    std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(job.slot));
-    file = std::string(kFramesDir) + "/" + name;
-    const fs::path final_path = fs::path(folder_) / file;
-    std::vector<uchar> png;
-    if (!cv::imencode(".png", job.image, png, png_flags_)) throw InputError("cannot encode " + final_path.string());
-    std::FILE* f = std::fopen(final_path.c_str(), "wb");
-    if (!f) throw InputError("cannot open " + final_path.string() + " for writing");
-    const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
-    if (std::fclose(f) != 0 || !ok) throw InputError("cannot write " + final_path.string());
+void DatasetWriter::WriteJobs(std::deque<Job>& jobs) {
+  // the frames first, whole, and only then their rows: a row never names a
+  // partial frame (a crash mid-frame leaves at most an orphan PNG or a torn
+  // tail of frames.raw that no row points to)
+  std::string rows;
+  for (const Job& job : jobs) {
+    std::string file;
+    if (raw_) {
+      const std::int64_t slot = raw_->Append(job.image);
+      file = std::string(kRawFramesFile) + "#" + std::to_string(slot);
+    } else {
+      char name[32];
+      std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(job.slot));
+      file = std::string(kFramesDir) + "/" + name;
+      const fs::path final_path = fs::path(folder_) / file;
+      std::vector<uchar> png;
+      if (!cv::imencode(".png", job.image, png, png_flags_)) throw InputError("cannot encode " + final_path.string());
+      std::FILE* f = std::fopen(final_path.c_str(), "wb");
+      if (!f) throw InputError("cannot open " + final_path.string() + " for writing");
+      const bool ok = std::fwrite(png.data(), 1, png.size(), f) == png.size();
+      if (std::fclose(f) != 0 || !ok) throw InputError("cannot write " + final_path.string());
+    }
+    rows += FormatRow(job, file);
   }
-  // then its row, flushed
-  const std::string row = FormatRow(job, file);
-  if (std::fputs(row.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
+  if (raw_) raw_->Flush();
+  // then their rows, flushed
+  if (std::fputs(rows.c_str(), csv_) < 0 || std::fflush(csv_) != 0) {
     throw InputError("cannot append to " + (fs::path(folder_) / kFramesCsv).string());
   }
-  ++written_;
+  written_ += static_cast<std::int64_t>(jobs.size());
 }
 
 void DatasetWriter::WorkerLoop() {
+  std::deque<Job> batch;
   for (;;) {
-    Job job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      cv_.wait(lock, [&] { return stop_ || !queue_.empty(); });
-      if (queue_.empty()) return;
-      job = std::move(queue_.front());
+      worker_idle_ = true;
+      // a full batch, Finish(), the destructor, or 20 ms without either
+      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] {
+        return stop_ || flush_now_ || queue_.size() >= static_cast<std::size_t>(params_.batch_frames);
+      });
+      worker_idle_ = false;
+      if (queue_.empty()) {
+        if (stop_) return;
+        continue;
+      }
+      batch.swap(queue_);
     }
     try {
-      WriteJob(job);
+      WriteJobs(batch);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mutex_);
       worker_error_ = std::current_exception();
       queue_.clear();
+      pending_ = 0;
       cv_.notify_all();
       return;
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      queue_.pop_front();
+      pending_ -= batch.size();
+      for (auto& job : batch) {
+        if (spare_images_.size() < static_cast<std::size_t>(params_.queue_frames)) {
+          spare_images_.push_back(std::move(job.image));
+        }
+      }
     }
-    cv_.notify_all();
+    batch.clear();
+    cv_.notify_all();  // room for Append, or Finish() may go on
   }
 }
 
@@ -229,7 +264,9 @@ std::int64_t DatasetWriter::Finish() {
   if (finished_) return written_;
   if (params_.background) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait(lock, [&] { return queue_.empty() || worker_error_; });
+    flush_now_ = true;
+    cv_.notify_all();
+    cv_.wait(lock, [&] { return pending_ == 0 || worker_error_; });
   }
   finished_ = true;
   RethrowWorkerError();

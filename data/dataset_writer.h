@@ -19,7 +19,10 @@
 //
 // Encoding, row formatting and file writes run on a background thread by
 // default (bounded queue), so a recorded closed-loop run pays about one image
-// copy per frame.
+// copy per frame. The worker takes frames in batches: it writes the batch's
+// pixels, flushes them, then its rows, flushed (two write calls per batch for
+// raw frames). A crash loses at most the frames not yet written, never the
+// order "pixels before the row that names them".
 #pragma once
 
 #include <condition_variable>
@@ -47,6 +50,7 @@ class DatasetWriter {
     bool overwrite = false;      // replace an existing dataset folder's files
     bool background = true;      // encode and write on a worker thread
     int queue_frames = 256;      // frames waiting for the worker before Append blocks
+    int batch_frames = 32;       // the worker is woken when this many wait (else every 20 ms)
 
     template <class V>
     void VisitFields(V& v) {
@@ -55,6 +59,7 @@ class DatasetWriter {
       v("overwrite", overwrite);
       v("background", background);
       v("queue_frames", queue_frames);
+      v("batch_frames", batch_frames);
     }
     void Validate() const;
   };
@@ -97,7 +102,8 @@ class DatasetWriter {
     std::string condition;
   };
   std::string FormatRow(const Job& job, const std::string& file) const;
-  void WriteJob(const Job& job);
+  // writes the frames of `jobs`, then their rows (the rows only once every frame is whole)
+  void WriteJobs(std::deque<Job>& jobs);
   void WorkerLoop();
   void RethrowWorkerError();
 
@@ -114,7 +120,11 @@ class DatasetWriter {
   std::thread worker_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<Job> queue_;
+  std::deque<Job> queue_;       // waiting for the worker
+  std::vector<cv::Mat> spare_images_;  // written frames' buffers, reused by Append (no page faults)
+  std::size_t pending_ = 0;     // queued or being written
+  bool worker_idle_ = false;    // the worker waits for frames
+  bool flush_now_ = false;      // Finish() wants everything written
   bool stop_ = false;
   std::exception_ptr worker_error_;
 };

@@ -40,6 +40,8 @@ RawFrameWriter::RawFrameWriter(std::string path, int width_px, int height_px, in
   }
   file_ = std::fopen(path_.c_str(), "wb");
   if (!file_) throw InputError("cannot open " + path_ + " for writing: " + std::strerror(errno));
+  buffer_.resize(1 << 20);
+  std::setvbuf(file_, buffer_.data(), _IOFBF, buffer_.size());
   unsigned char header[kRawHeaderBytes] = {};
   std::memcpy(header, kMagic, sizeof(kMagic));
   PutU32(header + 8, static_cast<std::uint32_t>(width_px));
@@ -74,11 +76,12 @@ std::int64_t RawFrameWriter::Append(const cv::Mat& image) {
       ok = std::fwrite(scratch_.data(), 1, row_bytes, file_) == row_bytes;
     }
   }
-  // flushed before the caller writes the row that names it
-  if (!ok || std::fflush(file_) != 0) {
-    throw InputError("cannot write frame " + std::to_string(frames_) + " to " + path_ + ": " + std::strerror(errno));
-  }
+  if (!ok) throw InputError("cannot write frame " + std::to_string(frames_) + " to " + path_ + ": " + std::strerror(errno));
   return frames_++;
+}
+
+void RawFrameWriter::Flush() {
+  if (file_ && std::fflush(file_) != 0) throw InputError("cannot write " + path_ + ": " + std::strerror(errno));
 }
 
 void RawFrameWriter::Close() {

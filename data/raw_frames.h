@@ -36,9 +36,12 @@ class RawFrameWriter {
   RawFrameWriter(const RawFrameWriter&) = delete;
   RawFrameWriter& operator=(const RawFrameWriter&) = delete;
 
-  // Appends one CV_8UC1 / CV_16UC1 frame of the container's size and flushes it
-  // to the operating system; returns its slot. Throws InputError on a failed write.
+  // Appends one CV_8UC1 / CV_16UC1 frame of the container's size (buffered,
+  // 1 MiB); returns its slot. Throws InputError on a failed write.
   std::int64_t Append(const cv::Mat& image);
+  // Hands every appended byte to the operating system: call it before writing
+  // the frames.csv rows that name the frames.
+  void Flush();
   // Closes the file (Append afterwards is an error). Throws InputError if closing fails.
   void Close();
   std::int64_t frames() const { return frames_; }
@@ -50,6 +53,7 @@ class RawFrameWriter {
   std::FILE* file_ = nullptr;
   std::int64_t frames_ = 0;
   std::vector<unsigned char> scratch_;  // byte-swapped copy on a big-endian host
+  std::vector<char> buffer_;            // stdio buffer: one write call per MiB
 };
 
 // Random access to the frames of a container, checked against the manifest.
