@@ -4,7 +4,7 @@
 // condition -> bias, RMSE px, RMSE / CRLB, detection rate, false detections,
 // us per frame), bench.json, errors.csv and timings.csv (per frame), and the
 // plots of scripts/plot_bench.py. Without --dataset or --synthetic it renders
-// the standard sweep (cmd_record.cc). Progress goes to stderr; stdout gets the
+// the standard sweep (apps/sweep.h), its conditions in parallel on --threads. Progress goes to stderr; stdout gets the
 // Markdown table, or bench.json with --json.
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -124,17 +124,12 @@ int RunBenchCommand(const BenchArgs& args) {
   } else {
     const YAML::Node scenario = args.synthetic.empty() ? StandardSweep() : LoadYamlFile(args.synthetic);
     const std::string where = args.synthetic.empty() ? "standard sweep" : args.synthetic;
-    if (!args.quiet) std::cerr << "bench: rendering the " << where << "\n";
-    manifest = RenderSweep(scenario, where, args.seed, args.frames, nullptr,
-                           [&](const vision::ImageFrame& f, const vision::SpotTruth& t, const std::string& c) {
-                             data::FrameRecord r;
-                             r.frame = f;
-                             r.has_truth = true;
-                             r.truth = t;
-                             r.condition = c;
-                             r.file = c + "#" + std::to_string(f.index);
-                             frames.push_back(std::move(r));
-                           });
+    if (!args.quiet) std::cerr << "bench: rendering the " << where << " on " << threads << " threads\n";
+    // conditions render in parallel, each from its own streams: the same frames on any thread count
+    const Sweep sweep(scenario, where, args.seed, args.frames);
+    manifest = sweep.manifest();
+    frames.reserve(static_cast<std::size_t>(sweep.frames()));
+    sweep.Render(threads, [&](data::FrameRecord& f) { frames.push_back(std::move(f)); });
     source = "synthetic " + where + " (seed " + manifest.provenance["seed"] + ")";
   }
   if (frames.empty()) throw InputError("bench: the source gave no frame");
@@ -171,6 +166,7 @@ int RunBenchCommand(const BenchArgs& args) {
                          {"threads", threads},
                          {"frames", frames.size()},
                          {"wall_s", run_s},
+                         {"frames_ready_s", load_s},
                          {"beamguide_version", BEAMGUIDE_VERSION}};
   const nlohmann::json j = BenchJson(results, meta);
   const std::string markdown = data::BenchTable(results, true);

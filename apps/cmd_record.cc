@@ -1,7 +1,10 @@
 // `beamguide record --scenario FILE --out DATASET`: a synthetic dataset from the
 // camera renderer alone (sim/optics), a full-factorial sweep of spot size,
 // signal, background, read noise and motion blur, with full ground truth.
-// The same sweep feeds `beamguide bench --synthetic FILE` (in memory).
+// The same sweep feeds `beamguide bench --synthetic FILE` (in memory). The
+// conditions render in parallel (--threads), each from its own random streams,
+// and are written in order: the dataset's bytes do not depend on the thread count.
+// --format png (default: one PNG per frame, for any tool) or raw (frames.raw).
 //
 // Scenario file (every key optional; unknown keys are errors):
 //   seed: 1
@@ -17,11 +20,16 @@
 #include <CLI/CLI.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <ctime>
+#include <exception>
 #include <functional>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include "apps/command.h"
 #include "apps/sweep.h"
@@ -111,17 +119,24 @@ YAML::Node StandardSweep() {
   return n;
 }
 
-data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string& where, std::int64_t seed_override,
-                                  int frames_override, const std::function<void(const data::DatasetManifest&)>& begin,
-                                  const SweepFrameSink& sink) {
+struct Sweep::Impl {
+  struct Combo {
+    double sigma, signal, background, read_noise, blur;
+  };
   ScenarioParams p;
+  data::DatasetManifest manifest;
+  std::vector<Combo> combos;
+};
+
+Sweep::Sweep(const YAML::Node& scenario, const std::string& where, std::int64_t seed_override, int frames_override)
+    : impl_(std::make_unique<Impl>()) {
+  ScenarioParams& p = impl_->p;
   LoadParams(scenario, where, p);
   if (seed_override >= 0) p.seed = seed_override;
   if (frames_override > 0) p.frames_per_condition = frames_override;
-  const vision::CameraModel camera(p.renderer.camera);
 
   // the manifest: sensor facts and one condition per combination
-  data::DatasetManifest m;
+  data::DatasetManifest& m = impl_->manifest;
   m.width_px = p.renderer.camera.width_px;
   m.height_px = p.renderer.camera.height_px;
   m.bit_depth = p.renderer.bit_depth;
@@ -136,10 +151,7 @@ data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string&
   m.provenance["seed"] = std::to_string(p.seed);
   m.provenance["frames_per_condition"] = std::to_string(p.frames_per_condition);
   m.provenance["created_utc"] = UtcNow();
-  struct Combo {
-    double sigma, signal, background, read_noise, blur;
-  };
-  std::vector<Combo> combos;
+  auto& combos = impl_->combos;
   for (double s : p.sweep.spot_sigma_px)
     for (double b : p.sweep.background_e_per_px)
       for (double rn : p.sweep.read_noise_e)
@@ -148,7 +160,7 @@ data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string&
   for (std::size_t i = 0; i < combos.size(); ++i) {
     char id[32];
     std::snprintf(id, sizeof(id), "c%03zu", i);
-    const Combo& c = combos[i];
+    const Impl::Combo& c = combos[i];
     m.conditions.push_back({id,
                             {{"spot_sigma_px", c.sigma},
                              {"signal_e", c.signal},
@@ -156,41 +168,115 @@ data::DatasetManifest RenderSweep(const YAML::Node& scenario, const std::string&
                              {"read_noise_e", c.read_noise},
                              {"blur_px", c.blur}}});
   }
-  if (begin) begin(m);
+}
 
+Sweep::~Sweep() = default;
+
+const data::DatasetManifest& Sweep::manifest() const { return impl_->manifest; }
+int Sweep::frames_per_condition() const { return impl_->p.frames_per_condition; }
+std::int64_t Sweep::frames() const {
+  return static_cast<std::int64_t>(impl_->combos.size()) * impl_->p.frames_per_condition;
+}
+
+std::vector<data::FrameRecord> Sweep::RenderCondition(std::size_t i) const {
+  const ScenarioParams& p = impl_->p;
+  const Impl::Combo& c = impl_->combos.at(i);
+  const std::string& id = impl_->manifest.conditions[i].id;
+  const vision::CameraModel camera(p.renderer.camera);
   const Rng root(static_cast<std::uint64_t>(p.seed));
   const double mpp = camera.metres_per_px();
-  std::int64_t index = 0;  // frame number over the whole sweep
-  for (std::size_t i = 0; i < combos.size(); ++i) {
-    const Combo& c = combos[i];
-    const std::string& id = m.conditions[i].id;
-    // renderer for this condition: spot size, signal, background, read noise
-    sim::CameraRenderer::Params rp = p.renderer;
-    rp.beam_diameter_m = 4.0 * c.sigma * mpp;
-    rp.read_noise_e = c.read_noise;
-    rp.dark_current_e_per_s = 0.0;
-    rp.ambient_e_per_px_per_s = c.background / rp.exposure_s;
-    rp.beam_power_w = 1e-3;
-    const double signal_per_mw = sim::CameraRenderer(rp, root.Split("fixed-pattern")).signal_e();
-    rp.beam_power_w = 1e-3 * c.signal / signal_per_mw;
-    const sim::CameraRenderer renderer(rp, root.Split("fixed-pattern"));
-    Rng positions = root.Split("positions/" + id);
-    Rng noise = root.Split("noise/" + id);
-    for (int k = 0; k < p.frames_per_condition; ++k) {
-      // true centre (mid-exposure) uniform around the image centre; blur along u
-      const double u = camera.u0_px() + positions.Uniform(-p.range_px, p.range_px);
-      const double v = camera.v0_px() + positions.Uniform(-p.range_px, p.range_px);
-      sim::BeamHit start, end;
-      start.beam_on = start.hit = start.on_active_area = true;
-      end = start;
-      camera.PixelToDetector(u - 0.5 * c.blur, v, start.x_D_m, start.y_D_m);
-      camera.PixelToDetector(u + 0.5 * c.blur, v, end.x_D_m, end.y_D_m);
-      const sim::CameraRender r = renderer.Render(start, end, index, static_cast<double>(index) * rp.frame_period_s, noise);
-      ++index;
-      sink(r.frame, r.truth, id);
-    }
+  // renderer for this condition (one per call: a renderer is not thread-safe)
+  sim::CameraRenderer::Params rp = p.renderer;
+  rp.beam_diameter_m = 4.0 * c.sigma * mpp;
+  rp.read_noise_e = c.read_noise;
+  rp.dark_current_e_per_s = 0.0;
+  rp.ambient_e_per_px_per_s = c.background / rp.exposure_s;
+  rp.beam_power_w = 1e-3;
+  const double signal_per_mw = sim::CameraRenderer(rp, root.Split("fixed-pattern")).signal_e();
+  rp.beam_power_w = 1e-3 * c.signal / signal_per_mw;
+  const sim::CameraRenderer renderer(rp, root.Split("fixed-pattern"));
+  Rng positions = root.Split("positions/" + id);
+  Rng noise = root.Split("noise/" + id);
+  std::vector<data::FrameRecord> out(static_cast<std::size_t>(p.frames_per_condition));
+  std::int64_t index = static_cast<std::int64_t>(i) * p.frames_per_condition;  // over the whole sweep
+  for (auto& rec : out) {
+    // true centre (mid-exposure) uniform around the image centre; blur along u
+    const double u = camera.u0_px() + positions.Uniform(-p.range_px, p.range_px);
+    const double v = camera.v0_px() + positions.Uniform(-p.range_px, p.range_px);
+    sim::BeamHit start, end;
+    start.beam_on = start.hit = start.on_active_area = true;
+    end = start;
+    camera.PixelToDetector(u - 0.5 * c.blur, v, start.x_D_m, start.y_D_m);
+    camera.PixelToDetector(u + 0.5 * c.blur, v, end.x_D_m, end.y_D_m);
+    sim::CameraRender r = renderer.Render(start, end, index, static_cast<double>(index) * rp.frame_period_s, noise);
+    rec.frame = std::move(r.frame);
+    rec.has_truth = true;
+    rec.truth = r.truth;
+    rec.condition = id;
+    rec.file = id + "#" + std::to_string(index);
+    ++index;
   }
-  return m;
+  return out;
+}
+
+void Sweep::Render(int threads, const SweepFrameSink& sink) const {
+  const std::size_t n = impl_->combos.size();
+  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), 1, n);
+  const std::size_t window = 2 * workers;  // conditions rendered but not yet delivered, at most
+  std::vector<std::vector<data::FrameRecord>> rendered(n);
+  std::vector<char> ready(n, 0);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::size_t next = 0, delivered = 0;
+  std::exception_ptr error;
+  auto work = [&] {
+    for (;;) {
+      std::size_t i = 0;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        cv.wait(lock, [&] { return error || next >= n || next < delivered + window; });
+        if (error || next >= n) return;
+        i = next++;
+      }
+      try {
+        auto frames = RenderCondition(i);
+        std::lock_guard<std::mutex> lock(mutex);
+        rendered[i] = std::move(frames);
+        ready[i] = 1;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(work);
+  // deliver in condition order on this thread
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<data::FrameRecord> frames;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait(lock, [&] { return ready[i] || error; });
+      if (!ready[i]) break;
+      frames = std::move(rendered[i]);
+    }
+    try {
+      for (auto& f : frames) sink(f);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      delivered = i + 1;
+      if (error) break;
+    }
+    cv.notify_all();
+  }
+  cv.notify_all();
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 namespace {
@@ -200,39 +286,41 @@ struct RecordArgs {
   std::string out;
   std::int64_t seed = -1;
   int frames = 0;
+  int threads = 0;
   bool overwrite = false;
   int png_compression = 1;
+  std::string format = "png";
 };
 
 int RunRecord(const RecordArgs& args) {
   const YAML::Node scenario = args.scenario.empty() ? StandardSweep() : LoadYamlFile(args.scenario);
   const std::string where = args.scenario.empty() ? "standard sweep" : args.scenario;
-  std::unique_ptr<data::DatasetWriter> writer;
+  const Sweep sweep(scenario, where, args.seed, args.frames);
+  data::DatasetManifest m = sweep.manifest();
+  m.frame_storage = data::ParseFrameStorage(args.format, "record --format");
   data::DatasetWriter::Params wp;
   wp.overwrite = args.overwrite;
   wp.png_compression = args.png_compression;
-  std::int64_t total = 0, done = 0;
+  data::DatasetWriter writer(args.out, m, wp);
+  const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::int64_t total = sweep.frames();
+  std::int64_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
-  RenderSweep(
-      scenario, where, args.seed, args.frames,
-      [&](const data::DatasetManifest& m) {
-        writer = std::make_unique<data::DatasetWriter>(args.out, m, wp);
-        total = static_cast<std::int64_t>(m.conditions.size()) * std::stoll(m.provenance.at("frames_per_condition"));
-      },
-      [&](const vision::ImageFrame& frame, const vision::SpotTruth& truth, const std::string& condition) {
-        writer->Append(frame, &truth, {}, condition);
-        ++done;
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last).count() > 0.5) {
-          last = now;
-          std::cerr << "record: " << done << "/" << total << " frames\r" << std::flush;
-        }
-      });
-  const std::int64_t n = writer->Finish();
+  sweep.Render(threads, [&](data::FrameRecord& f) {
+    writer.Append(f.frame, &f.truth, {}, f.condition);
+    ++done;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last).count() > 0.5) {
+      last = now;
+      std::cerr << "record: " << done << "/" << total << " frames\r" << std::flush;
+    }
+  });
+  const std::int64_t n = writer.Finish();
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cerr << std::string(40, ' ') << "\r";
-  std::cout << "record: " << n << " frames in " << args.out << " (" << s << " s)\n";
+  std::cout << "record: " << n << " frames in " << args.out << " (" << data::ToString(m.frame_storage) << ", " << s
+            << " s)\n";
   return 0;
 }
 
@@ -243,6 +331,9 @@ const CommandRegistrar kRecord(
       sub.add_option("--out", args->out, "dataset folder to create")->required();
       sub.add_option("--seed", args->seed, "override the scenario's seed");
       sub.add_option("--frames", args->frames, "override frames_per_condition");
+      sub.add_option("--threads", args->threads, "render threads (default: all cores); same bytes for any count");
+      sub.add_option("--format", args->format, "frame storage: png (one file per frame) or raw (frames.raw)")
+          ->capture_default_str();
       sub.add_option("--png-compression", args->png_compression, "PNG level 0..9")->capture_default_str();
       sub.add_flag("--overwrite", args->overwrite, "replace an existing dataset in --out");
       return [args]() { return RunRecord(*args); };

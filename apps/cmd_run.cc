@@ -11,6 +11,7 @@
 
 #include "apps/command.h"
 #include "common/config_reader.h"
+#include "common/errors.h"
 #include "data/csv.h"
 #include "data/dataset_writer.h"
 #include "sim/optics/camera_renderer.h"
@@ -27,12 +28,14 @@ struct RunOptions {
   std::string out;
   std::vector<std::string> overrides;
   std::string record;
+  std::string record_format = "raw";
+  int record_every = 1;
   bool no_plots = false;
   bool quiet = false;
 };
 
 // A dataset writer for the run's camera frames, with the loop's state as extra columns.
-std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const std::string& folder) {
+std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const RunOptions& o) {
   if (s.sensor_type != "camera") {
     throw ConfigError(s.source + ": --record needs sensor.type camera (got " + s.sensor_type + ")");
   }
@@ -43,6 +46,7 @@ std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const 
   m.width_px = cam.camera.width_px;
   m.height_px = cam.camera.height_px;
   m.bit_depth = cam.bit_depth;
+  m.frame_storage = data::ParseFrameStorage(o.record_format, "--record-format");
   m.camera = cam.camera;
   m.gain_e_per_adu = cam.gain_e_per_adu;
   m.black_level_adu = cam.black_level_adu;
@@ -50,8 +54,11 @@ std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const 
   m.has_truth = true;
   m.extra_columns = {"theta1_rad", "theta2_rad", "beam_x_m", "beam_y_m", "mode"};
   m.conditions.push_back({"run", {{"background_e_per_px", renderer.background_e()}, {"read_noise_e", cam.read_noise_e}}});
-  m.provenance = {{"generator", "beamguide run"}, {"scenario", s.source}, {"seed", std::to_string(s.seed)}};
-  return std::make_unique<data::DatasetWriter>(folder, m);
+  m.provenance = {{"generator", "beamguide run"},
+                  {"scenario", s.source},
+                  {"seed", std::to_string(s.seed)},
+                  {"record_every", std::to_string(o.record_every)}};
+  return std::make_unique<data::DatasetWriter>(o.record, m);
 }
 
 void PrintMetric(const char* name, double value, const char* unit) {
@@ -69,9 +76,13 @@ int Run(const RunOptions& o) {
   };
   std::unique_ptr<data::DatasetWriter> recorder;
   sim::RecordSink record;
+  if (o.record_every < 1) throw ConfigError("--record-every must be >= 1");
   if (!o.record.empty()) {
-    recorder = MakeRecorder(scenario, o.record);
-    record = [&recorder](const vision::ImageFrame& f, const vision::SpotTruth& t, const sim::FrameContext& c) {
+    recorder = MakeRecorder(scenario, o);
+    // every record_every-th camera frame, starting with the first
+    record = [&recorder, every = o.record_every, n = std::int64_t{0}](
+                 const vision::ImageFrame& f, const vision::SpotTruth& t, const sim::FrameContext& c) mutable {
+      if (n++ % every != 0) return;
       recorder->Append(f, &t, {data::FormatDouble(c.q1_rad), data::FormatDouble(c.q2_rad),
                                data::FormatDouble(c.beam_x_m), data::FormatDouble(c.beam_y_m), c.mode},
                        "run");
@@ -107,6 +118,11 @@ const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its r
   app.add_option("--out", o->out, "Run folder to write")->required();
   app.add_option("--set", o->overrides, "Override a scenario key: key.path=value (repeatable)");
   app.add_option("--record", o->record, "Also record every camera frame with its ground truth into this dataset folder");
+  app.add_option("--record-format", o->record_format,
+                 "Frame storage of --record: raw (frames.raw, fast) or png (one PNG per frame)")
+      ->capture_default_str();
+  app.add_option("--record-every", o->record_every, "Record only every N-th camera frame (the first, N+1-th, ...)")
+      ->capture_default_str();
   app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots");
   app.add_flag("--quiet", o->quiet, "No progress line");
   return [o]() { return Run(*o); };
