@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 
 namespace beamguide::control {
 
@@ -35,6 +36,12 @@ class Biquad {
     return y;
   }
   void Reset() { s1_ = s2_ = 0.0; }
+
+  // Frequency response of the digital filter at f (z = exp(j 2 pi f T)).
+  std::complex<double> Response(double frequency_hz, double period_s) const {
+    const std::complex<double> z1 = std::polar(1.0, -2.0 * M_PI * frequency_hz * period_s);  // z^-1
+    return (b0_ + z1 * (b1_ + z1 * b2_)) / (1.0 + z1 * (a1_ + z1 * a2_));
+  }
 
  private:
   double b0_ = 1.0, b1_ = 0.0, b2_ = 0.0, a1_ = 0.0, a2_ = 0.0;

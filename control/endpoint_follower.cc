@@ -19,6 +19,9 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
   RequireInRange(mode_hz, 1e-3, 0.45 / period_s, "follower.mode_hz");
   RequirePositive(bandpass_q, "follower.bandpass_q");
+  RequireNonNegative(dither1_rad_s, "follower.dither1_rad_s");
+  RequireNonNegative(dither2_rad_s, "follower.dither2_rad_s");
+  RequireInRange(dither_hz, 1e-3, 0.5 / period_s, "follower.dither_hz");
   limits.Validate();
   singularity.Validate();
 }
@@ -32,6 +35,7 @@ void EndpointFollower::Reset() {
   integral_m_.setZero();
   previous_qd_.setZero();
   deflection_.setZero();
+  tick_ = 0;
   bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, params_.period_s);
   bandpass_y_ = bandpass_x_;
 }
@@ -78,6 +82,9 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   out.speed_limited = limited.speed_limited;
   out.accel_limited = limited.accel_limited;
   previous_qd_ = out.qd_ref_rad_s;
+  // dither after the limits: it is not part of the motion the limits protect
+  const double phase = 2.0 * M_PI * p.dither_hz * p.period_s * static_cast<double>(tick_++);
+  out.qd_ref_rad_s += std::sin(phase) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
@@ -92,6 +99,15 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
     }
   }
   return out;
+}
+
+std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, int axis, double frequency_hz) {
+  const double kp = axis == 0 ? p.kp_x_per_s : p.kp_y_per_s;
+  const double ki = axis == 0 ? p.ki_x_per_s2 : p.ki_y_per_s2;
+  const double g = axis == 0 ? p.damping_gain_x_per_s : p.damping_gain_y_per_s;
+  const std::complex<double> z1 = std::polar(1.0, -2.0 * M_PI * frequency_hz * p.period_s);  // z^-1
+  const std::complex<double> bandpass = Biquad::BandPass(p.mode_hz, p.bandpass_q, p.period_s).Response(frequency_hz, p.period_s);
+  return kp + ki * p.period_s * z1 / (1.0 - z1) - g * bandpass;
 }
 
 }  // namespace beamguide::control

@@ -22,10 +22,19 @@
 //   v_i  += damping_gain_i d_hat_i.
 // Near the mode the command is (kp - g) e: the joint moves with the tip error,
 // not against it; at low frequency, where backlash and friction live, the law
-// stays plain P + I. (On the koren1987 plant the drive's speed loop is soft, so
-// the prescribed-hub picture is pessimistic: what the term mostly buys there is
-// a joint that breaks out of stiction after an impulse; see sim/loop/scenarios/
-// endpoint_control.yaml for the gains and their limits.)
+// stays plain P + I. Seen as a filter on e, kp - g BP(s) is a notch:
+//   kp (s^2 + (w/Q)(1 - g/kp) s + w^2) / (s^2 + (w/Q) s + w^2),
+// zeros of damping (1 - g/kp) / 2Q that cancel a resonance of that damping,
+// poles of damping 1 / 2Q in their place. The gains are chosen on the arm's
+// measured frequency response (`beamguide identify`, sim/loop/identify.h;
+// FollowerFeedbackResponse below is this law's own response), see
+// sim/loop/scenarios/endpoint_control.yaml and docs/flexible_axis.md.
+//
+// Dither: with the beam still, the drive's Coulomb friction sticks and the
+// linear design does not apply. An optional zero-mean sine (dither1/2_rad_s at
+// dither_hz, well above the modes) is added to each joint's speed reference
+// after the limits and keeps the motor sliding; its amplitude should stay
+// inside the transmission's backlash so that the link does not see it.
 //
 // Near theta2 = 0 / pi the inverse is replaced by damped least squares
 // (control/damped_inverse.h) and `near_singular` is set. The integrator stops
@@ -33,6 +42,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <complex>
 #include <cstdint>
 #include "control/biquad.h"
 #include "control/damped_inverse.h"
@@ -60,6 +70,11 @@ class EndpointFollower {
     double damping_gain_y_per_s = 0.0;
     double mode_hz = 6.0;                // band-pass centre: the link's first mode
     double bandpass_q = 1.0;
+    // Dither against stiction: a zero-mean sine added to each joint's speed
+    // reference after the limits (0: none). See the header comment.
+    double dither1_rad_s = 0.0;
+    double dither2_rad_s = 0.0;
+    double dither_hz = 125.0;
     JointLimits limits;
     SingularityParams singularity;
 
@@ -79,6 +94,9 @@ class EndpointFollower {
       v("damping_gain_y_per_s", damping_gain_y_per_s);
       v("mode_hz", mode_hz);
       v("bandpass_q", bandpass_q);
+      v("dither1_rad_s", dither1_rad_s);
+      v("dither2_rad_s", dither2_rad_s);
+      v("dither_hz", dither_hz);
       v.Child("limits", limits);
       v.Child("singularity", singularity);
     }
@@ -119,6 +137,13 @@ class EndpointFollower {
   // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;
   Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
+  std::int64_t tick_ = 0;  // dither phase
 };
+
+// The linear part of the law on one tool axis (0 = x, 1 = y), from the error
+// e_i to the commanded tool velocity v_i at frequency f, as the digital law
+// computes it: kp + ki T z^-1 / (1 - z^-1) - g BP(z). No limits, no
+// feed-forward. For loop design on a measured plant (sim/loop/identify.h).
+std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, int axis, double frequency_hz);
 
 }  // namespace beamguide::control

@@ -98,9 +98,11 @@ void WriteRunFolder(const std::string& dir, const Scenario& s, const RunResult& 
   WriteFileAtomic(dir + "/metrics.json", MetricsJson(s, r, m));
 }
 
-bool PlotRunFolder(const std::string& dir) {
+bool PlotRunFolder(const std::string& dir) { return RunPlotScript("plot_run.py", dir); }
+
+bool RunPlotScript(const std::string& script_name, const std::string& dir) {
   const std::string python = BEAMGUIDE_PYTHON;
-  const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_run.py";
+  const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/" + script_name;
   if (python.empty() || !std::filesystem::exists(script)) {
     std::cerr << "beamguide: plots skipped (no python with matplotlib, or " << script << " missing)\n";
     return false;

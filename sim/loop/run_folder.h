@@ -21,4 +21,7 @@ std::string MetricsJson(const Scenario& scenario, const RunResult& result, const
 // false (and says why on stderr) if plotting is not possible.
 bool PlotRunFolder(const std::string& dir);
 
+// Runs scripts/<script> DIR the same way (for the other commands' plots).
+bool RunPlotScript(const std::string& script, const std::string& dir);
+
 }  // namespace beamguide::sim

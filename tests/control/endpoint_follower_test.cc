@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 
 #include "ideal_arm.h"
 
@@ -170,6 +171,68 @@ TEST(EndpointFollower, DeflectionFeedbackReversesTheLawAtTheModeOnly) {
   EXPECT_NEAR(ratio_at(0.1), 10.0, 0.3);
 }
 
+// FollowerFeedbackResponse (used to close the loop on a measured plant) is
+// the response of the law Step() really runs: integral, band-pass and all.
+TEST(EndpointFollower, FeedbackResponseIsTheStepLawsResponse) {
+  EndpointFollower::Params p;
+  p.kp_y_per_s = 15.0;
+  p.ki_y_per_s2 = 40.0;
+  p.damping_gain_y_per_s = 10.5;
+  p.mode_hz = 3.125;
+  p.bandpass_q = 0.5;
+  p.max_integral_m_s = 1e9;
+  p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
+  for (int ticks_per_period : {2000, 400, 100}) {  // 0.625, 3.125 (the centre), 12.5 Hz
+    const double f_hz = 1.0 / (ticks_per_period * kDt);
+    EndpointFollower follower(p);
+    const double w = 2 * M_PI * f_hz;
+    const int n0 = 30 * ticks_per_period, n = 20 * ticks_per_period;  // whole periods
+    std::complex<double> num = 0, den = 0;
+    for (int k = 0; k < n0 + n; ++k) {
+      EndpointFollower::Input in;
+      in.encoder2_count = 128;
+      // e = cos(wt): its integral sin(wt) / w has zero mean, so no drift
+      in.offset_T_m = {0.0, 1e-4 * std::cos(w * k * kDt)};
+      const auto out = follower.Step(in);
+      if (k >= n0) {
+        const std::complex<double> phasor = std::polar(1.0, -w * k * kDt);
+        num += out.v_T_m_s.y() * phasor;
+        den += in.offset_T_m.y() * phasor;
+      }
+    }
+    const std::complex<double> measured = num / den;
+    const std::complex<double> predicted = FollowerFeedbackResponse(p, 1, f_hz);
+    EXPECT_LT(std::abs(measured - predicted), 0.01 * std::abs(predicted)) << f_hz << " Hz";
+  }
+  // at its centre the band-pass is real: the law's gain there is kp - g (the notch)
+  p.ki_y_per_s2 = 0.0;
+  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, 1, 3.125)), 15.0 - 10.5, 1e-6);
+  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, 0, 3.125)), p.kp_x_per_s, 1e-9);  // x: no band-pass
+}
+
+// The stiction dither: a zero-mean sine of the set amplitude on the joint's
+// speed reference, added after the acceleration limit, and nothing else moves.
+TEST(EndpointFollower, DitherIsAZeroMeanSineAfterTheLimits) {
+  EndpointFollower::Params p;
+  p.dither2_rad_s = 0.04;
+  p.dither_hz = 125.0;
+  p.limits.max_accel2_rad_s2 = 1.0;  // the dither's 31 rad/s^2 would be clipped if it went through them
+  EndpointFollower follower(p);
+  const int n = 10 * 10;  // ten periods of 10 ticks
+  double sum = 0, peak = 0, peak1 = 0;
+  for (int k = 0; k < n; ++k) {
+    EndpointFollower::Input in;
+    in.encoder2_count = 128;
+    const auto out = follower.Step(in);  // beam on the tool point: no motion asked
+    sum += out.qd_ref_rad_s.y();
+    peak = std::max(peak, std::abs(out.qd_ref_rad_s.y()));
+    peak1 = std::max(peak1, std::abs(out.qd_ref_rad_s.x()));
+  }
+  EXPECT_NEAR(sum / n, 0.0, 1e-12);
+  EXPECT_NEAR(peak, 0.04 * std::sin(2 * M_PI * 0.2), 1e-9);  // the ticks land at 0, 36, 72 ... deg
+  EXPECT_EQ(peak1, 0.0);
+}
+
 TEST(EndpointFollower, BadParametersNameTheField) {
   auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
     try {
@@ -194,6 +257,9 @@ TEST(EndpointFollower, BadParametersNameTheField) {
   p = {};
   p.limits.max_speed2_rad_s = -1.0;
   expect_names(p, "max_speed2_rad_s");
+  p = {};
+  p.dither_hz = 1000.0;  // above the control rate's Nyquist frequency
+  expect_names(p, "dither_hz");
 }
 
 }  // namespace

@@ -1,20 +1,39 @@
-# The endpoint controller used for the paper's comparisons (our best law for
-# the still beam): Eq. (1) in the tool frame with the coarse 512-count theta2.
-# Along link 2 (stiff): proportional. Across it (the flexible axis, 6 Hz
-# mode): deflection feedback through a band-pass at the mode, which makes the
-# joint move WITH the tip error near 6 Hz and against it below
-# (control/endpoint_follower.h). Tuned on this plant by sweeps: with the
-# joint-2 backlash and the motor's Coulomb friction, an outer integral or a
-# larger deflection gain makes the loop hunt (stick-slip limit cycles of
-# 0.05-0.3 mm); this setting does not, and the drive's own speed-loop
-# integral removes the static error.
+# The endpoint controller of every endpoint scenario: Eq. (1) in the tool
+# frame with the coarse 512-count theta2.
+#
+# Along link 2 (x, stiff): proportional. The arm follows a tool-speed command
+# along x like an ideal integrator up to ~15 Hz (`beamguide identify --axis x`).
+#
+# Across it (y, the flexible axis): a compensator designed on the measured
+# frequency response (`beamguide identify tracking_improved_across.yaml`,
+# docs/flexible_axis.md). With the joints sliding, tool speed command -> tip
+# speed is a resonance at 4.1 Hz, |H| = 2.3 (the soft drive speed loop and
+# the 6 Hz link together), with the phase falling to -180 deg above it. The
+# law kp - g BP(s) (BP: unity-gain band-pass at mode_hz) equals
+#   kp (s^2 + (w/Q)(1 - g/kp) s + w^2) / (s^2 + (w/Q) s + w^2),
+# a notch at the resonance: with g/kp = 0.7 and Q = 0.5 its zeros (damping
+# 0.3, close to the arm's 0.22) cancel the resonance and its poles put back
+# a damped pair (damping 1). Chosen on the measured plant for the largest kp
+# with peak sensitivity <= 1.6, gain margin >= 6 dB, phase margin >= 45 deg:
+# crossover 1.9 Hz, phase margin 47 deg, gain margin 10 dB, peak |S| 1.60.
+# (The previous, swept gains, kp 10 and g 10-15 at 6 Hz, had peak |S| 3.9-6.5
+# at 3.3 Hz: the 3 Hz ringing of the tracking runs.) The 1.9 Hz crossover is
+# the plant's limit, not a choice: above the resonance the phase is gone.
+#
+# At rest the drive's Coulomb friction sticks and the design's linear plant
+# does not exist (the measured response at 1 mm/s is zero): a 125 Hz dither
+# of 0.04 rad/s on joint 2's speed reference keeps the motor sliding. Its
+# motor amplitude (5e-5 rad) is inside the joint-2 backlash dead band, so the
+# tip does not see it; without it an impulse rings ~2.7x longer.
 base: koren1987_base.yaml
 controller:
   mode: endpoint
   follower:
     kp_x_per_s: 30
-    kp_y_per_s: 10
+    kp_y_per_s: 15
     ki_y_per_s2: 0
-    damping_gain_y_per_s: 15
-    mode_hz: 6.0
-    bandpass_q: 1.0
+    damping_gain_y_per_s: 10.5
+    mode_hz: 3.5
+    bandpass_q: 0.5
+    dither2_rad_s: 0.04
+    dither_hz: 125

@@ -14,8 +14,7 @@ guidance:
     interruptions:
       - {start_s: 0.8, end_s: 2.6}
 controller:
-  # a moving arm: the lower deflection gain of the tracking runs, with integral
-  follower: {kp_y_per_s: 20, ki_y_per_s2: 20, damping_gain_y_per_s: 10, feedforward_gain: 1.0}
+  follower: {feedforward_gain: 1.0}
   # the fallback stops within 3 mm of the target: the 512-count theta2 moves
   # the computed tip by 4.6 mm a count, closer than that the command would chatter
   joint: {max_tool_speed_m_s: 0.1, max_tool_accel_m_s2: 0.5, arrive_tolerance_m: 0.003}

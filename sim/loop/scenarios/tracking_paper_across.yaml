@@ -3,4 +3,4 @@
 base: tracking_improved_across.yaml
 name: tracking-paper-across
 controller:
-  follower: {kp_x_per_s: 200, ki_x_per_s2: 0, kp_y_per_s: 10, ki_y_per_s2: 0, feedforward_gain: 0.0}
+  follower: {kp_x_per_s: 200, ki_x_per_s2: 0, feedforward_gain: 0.0}

@@ -22,7 +22,7 @@ RunMetrics RunPaperScenario(const std::string& name) {
 
 // Section 4.1: joint control rings for about the paper's 1.2 s (measured
 // 1.14 s); endpoint control settles faster by more than the paper's ratio
-// 1.2 / 0.75 = 1.6 (measured 0.42 s, ratio 2.7) and ends without the
+// 1.2 / 0.75 = 1.6 (measured 0.23 s, ratio 4.9) and ends without the
 // backlash's steady error (measured 0.007 mm against 0.024 mm).
 TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   const RunMetrics joint = RunPaperScenario("impulse_joint");
@@ -37,7 +37,7 @@ TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
 
 // Section 4.2: 5 N along the flexible axis. Joint control: 0.6 +- 0.1 mm
 // (measured 0.68: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
-// control pulls the tip back under 0.05 mm (measured 0.026 mm at 2.5-3 s).
+// control pulls the tip back under 0.05 mm (measured 0.0002 mm at 2.5-3 s).
 TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
   const RunMetrics joint = RunPaperScenario("load_joint");
   const RunMetrics endpoint = RunPaperScenario("load_endpoint");
@@ -46,14 +46,13 @@ TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
 }
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
-// along link 2: about 1 to 3 mm while accelerating (measured 1.13) and 0.3 to
-// 0.7 mm of lag at constant speed (measured 0.68 mean, 0.89 RMS with the
-// vibration; paper: 2 and 0.5 mm). The improved law (integral + announced
-// velocity as feed-forward) removes the lag (issue target: under 0.05 mm;
-// measured 0.004 along, 0.047 across), but the flexible axis keeps vibrating
-// at about 3 Hz while the arm moves: RMS 0.20 mm along and 0.46 mm across.
-// The RMS bounds below are the measured values plus 25%: a regression guard,
-// not the issue's 0.05 mm target, which is not met for the vibration.
+// along link 2: about 1 to 3 mm while accelerating (measured 1.17) and 0.3 to
+// 0.7 mm at constant speed (measured 0.64 lag, 0.67 RMS; paper: 2 and
+// 0.5 mm). The improved law (integral + announced velocity as feed-forward,
+// with the flexible-axis compensator designed on the measured response)
+// stays under the issue's 0.05 mm at constant speed in both directions, lag
+// and RMS alike (measured RMS 0.003 along, 0.004 across; before the design
+// the 3.3 Hz ringing left 0.20 and 0.46 mm).
 TEST(PaperExperiments, TrackingTheMovingBeam) {
   const RunMetrics paper = RunPaperScenario("tracking_paper_along");
   EXPECT_GT(paper.peak_error_accel_mm, 1.0);
@@ -61,12 +60,10 @@ TEST(PaperExperiments, TrackingTheMovingBeam) {
   EXPECT_GT(paper.lag_constant_mm, 0.3);
   EXPECT_LT(paper.lag_constant_mm, 0.7);
   EXPECT_EQ(paper.losses, 0);
-  const std::pair<const char*, double> improved_runs[] = {{"tracking_improved_along", 0.25},
-                                                         {"tracking_improved_across", 0.58}};
-  for (const auto& [name, rms_bound_mm] : improved_runs) {
+  for (const char* name : {"tracking_improved_along", "tracking_improved_across"}) {
     const RunMetrics improved = RunPaperScenario(name);
     EXPECT_LT(improved.lag_constant_mm, 0.05) << name;
-    EXPECT_LT(improved.rms_error_constant_mm, rms_bound_mm) << name;
+    EXPECT_LT(improved.rms_error_constant_mm, 0.05) << name;
     EXPECT_EQ(improved.losses, 0) << name;
   }
 }

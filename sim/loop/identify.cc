@@ -1,0 +1,205 @@
+#include "sim/loop/identify.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/config_reader.h"
+#include "common/errors.h"
+#include "control/encoder.h"
+#include "control/endpoint_follower.h"
+#include "control/kinematics.h"
+#include "sim/arm/arm_plant.h"
+#include "sim/optics/camera_renderer.h"
+
+namespace beamguide::sim {
+namespace {
+
+constexpr double kTwoPi = 2.0 * M_PI;
+
+// Complex amplitude X of x(t) = a + b t + Re(X exp(j w t)), least squares.
+std::complex<double> FitSinusoid(const std::vector<double>& t, const std::vector<double>& x, double w) {
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(t.size()), 4);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(t.size()));
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    A(r, 0) = 1.0;
+    A(r, 1) = t[i] - t.front();
+    A(r, 2) = std::cos(w * t[i]);
+    A(r, 3) = std::sin(w * t[i]);
+    b(r) = x[i];
+  }
+  const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
+  // Re(X e^{jwt}) = Xr cos - Xi sin
+  return {c(2), -c(3)};
+}
+
+// One stepped sine: the tip velocity per commanded velocity at f.
+std::complex<double> MeasureOneFrequency(const Scenario& s, const FrequencyResponseParams& p, double f_hz) {
+  ArmPlant plant(s.arm);
+  const control::Encoder encoder2(s.arm.joint2.encoder);
+  const ArmState initial = plant.State();
+  const Eigen::Vector2d axis_T = p.axis == 0 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY();
+  const Eigen::Vector2d axis_W = control::ToolToWorld(initial.q_rad.sum(), axis_T);
+  const Eigen::Vector2d p0 = initial.X_WT.translation().head<2>();
+
+  const double w = kTwoPi * f_hz;
+  const double dt = s.control_period_s;
+  const double measure_s = std::max(p.min_measure_s, p.measure_periods / f_hz);
+  const double fit_s = std::ceil(measure_s * f_hz) / f_hz;  // whole periods
+  const auto settle_ticks = static_cast<long>(std::ceil(p.settle_s / dt));
+  const auto fit_ticks = static_cast<long>(std::ceil(fit_s / dt));
+  std::vector<double> t, x;
+  t.reserve(static_cast<std::size_t>(fit_ticks));
+  x.reserve(static_cast<std::size_t>(fit_ticks));
+  for (long k = 0; k < settle_ticks + fit_ticks; ++k) {
+    const ArmState st = plant.State();
+    const double time_s = static_cast<double>(k) * dt;
+    if (k >= settle_ticks) {
+      t.push_back(time_s);
+      x.push_back((st.X_WT.translation().head<2>() - p0).dot(axis_W));
+    }
+    // what EndpointFollower sends: Eq. (1) with theta2 from the coarse encoder
+    const double theta2 = encoder2.Angle(st.encoder2_counts);
+    const Eigen::Vector2d v_T = (p.bias_speed_m_s + p.amplitude_m_s * std::sin(w * time_s)) * axis_T;
+    const Eigen::Vector2d qd =
+        control::Eq1ToolRateToJointRate(s.follower.geometry, std::sin(theta2), std::cos(theta2), v_T);
+    plant.SetJointSpeedReference(qd.x(), qd.y());
+    plant.Advance(dt);
+  }
+  const std::complex<double> X = FitSinusoid(t, x, w);
+  const std::complex<double> V(0.0, -p.amplitude_m_s);  // A sin(wt) = Re(-jA e^{jwt})
+  return std::complex<double>(0.0, w) * X / V;
+}
+
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+void FrequencyResponseParams::Validate() const {
+  if (axis != 0 && axis != 1) throw ConfigError("identify: axis must be x or y");
+  RequirePositive(amplitude_m_s, "identify.amplitude_m_s");
+  RequireNonNegative(bias_speed_m_s, "identify.bias_speed_m_s");
+  RequirePositive(min_frequency_hz, "identify.min_frequency_hz");
+  if (!(max_frequency_hz > min_frequency_hz)) throw ConfigError("identify: max_frequency_hz must exceed min_frequency_hz");
+  if (points < 2) throw ConfigError("identify: points must be at least 2");
+  RequireNonNegative(settle_s, "identify.settle_s");
+  if (measure_periods < 1) throw ConfigError("identify: measure_periods must be at least 1");
+  RequirePositive(min_measure_s, "identify.min_measure_s");
+}
+
+double MeasurementDelay(const Scenario& s) {
+  if (s.sensor_type == "camera") {
+    CameraRenderer::Params cam;
+    LoadParams(s.sensor_params, s.source + ": sensor.camera", cam);
+    return 0.5 * cam.exposure_s + cam.readout_latency_s + s.control_period_s;
+  }
+  return s.control_period_s;
+}
+
+LoopMargins ComputeMargins(const std::vector<FrequencyResponsePoint>& pts) {
+  LoopMargins m;
+  m.gain_margin_db = std::numeric_limits<double>::infinity();
+  m.phase_margin_deg = std::numeric_limits<double>::infinity();
+  for (const auto& p : pts) {
+    if (p.frequency_hz >= 1.0 && std::abs(p.h) > m.resonance_gain) {
+      m.resonance_gain = std::abs(p.h);
+      m.resonance_hz = p.frequency_hz;
+    }
+    if (std::abs(p.sensitivity) > m.peak_sensitivity) {
+      m.peak_sensitivity = std::abs(p.sensitivity);
+      m.peak_sensitivity_hz = p.frequency_hz;
+    }
+  }
+  // crossings between neighbouring points, interpolated in log frequency
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const auto& a = pts[i - 1];
+    const auto& b = pts[i];
+    const double la = std::log(std::abs(a.loop)), lb = std::log(std::abs(b.loop));
+    if ((la > 0.0) != (lb > 0.0)) {  // |L| = 1
+      const double u = la / (la - lb);
+      const double f = std::exp(std::log(a.frequency_hz) + u * std::log(b.frequency_hz / a.frequency_hz));
+      const std::complex<double> l = a.loop + u * (b.loop - a.loop);
+      const double margin = 180.0 + std::arg(l) * 180.0 / M_PI;
+      if (m.crossover_hz < 0.0) m.crossover_hz = f;
+      m.phase_margin_deg = std::min(m.phase_margin_deg, margin);
+    }
+    // arg L = -180 deg: L crosses the negative real axis
+    if (a.loop.imag() * b.loop.imag() < 0.0) {
+      const double u = a.loop.imag() / (a.loop.imag() - b.loop.imag());
+      const double re = a.loop.real() + u * (b.loop.real() - a.loop.real());
+      if (re < 0.0) {
+        const double f = std::exp(std::log(a.frequency_hz) + u * std::log(b.frequency_hz / a.frequency_hz));
+        const double gm = -20.0 * std::log10(-re);
+        if (gm < m.gain_margin_db) {
+          m.gain_margin_db = gm;
+          m.phase_crossover_hz = f;
+        }
+      }
+    }
+  }
+  return m;
+}
+
+FrequencyResponse MeasureFrequencyResponse(const Scenario& s, const FrequencyResponseParams& params) {
+  params.Validate();
+  FrequencyResponse r;
+  r.params = params;
+  r.delay_s = params.delay_s >= 0.0 ? params.delay_s : MeasurementDelay(s);
+  const double ratio = std::log(params.max_frequency_hz / params.min_frequency_hz);
+  for (int i = 0; i < params.points; ++i) {
+    FrequencyResponsePoint pt;
+    pt.frequency_hz = params.min_frequency_hz * std::exp(ratio * i / (params.points - 1));
+    const double w = kTwoPi * pt.frequency_hz;
+    pt.h = MeasureOneFrequency(s, params, pt.frequency_hz);
+    pt.plant = pt.h / std::complex<double>(0.0, w);
+    pt.controller = control::FollowerFeedbackResponse(s.follower, params.axis, pt.frequency_hz);
+    pt.loop = pt.controller * pt.plant * std::polar(1.0, -w * r.delay_s);
+    pt.sensitivity = 1.0 / (1.0 + pt.loop);
+    r.points.push_back(pt);
+  }
+  r.margins = ComputeMargins(r.points);
+  return r;
+}
+
+void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const FrequencyResponse& r) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "frequency_hz,h_gain,h_phase_deg,plant_gain_m_per_m_s,plant_phase_deg,controller_gain_per_s,"
+         "controller_phase_deg,loop_gain,loop_phase_deg,sensitivity_gain\n";
+  const auto deg = [](std::complex<double> c) { return std::arg(c) * 180.0 / M_PI; };
+  for (const auto& p : r.points) {
+    csv << p.frequency_hz << ',' << std::abs(p.h) << ',' << deg(p.h) << ',' << std::abs(p.plant) << ','
+        << deg(p.plant) << ',' << std::abs(p.controller) << ',' << deg(p.controller) << ',' << std::abs(p.loop)
+        << ',' << deg(p.loop) << ',' << std::abs(p.sensitivity) << '\n';
+  }
+  const LoopMargins& m = r.margins;
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["axis"] = r.params.axis == 0 ? "x" : "y";
+  j["amplitude_m_s"] = r.params.amplitude_m_s;
+  j["bias_speed_m_s"] = r.params.bias_speed_m_s;
+  j["delay_s"] = r.delay_s;
+  j["follower"] = {{"kp_per_s", r.params.axis == 0 ? s.follower.kp_x_per_s : s.follower.kp_y_per_s},
+                   {"ki_per_s2", r.params.axis == 0 ? s.follower.ki_x_per_s2 : s.follower.ki_y_per_s2},
+                   {"damping_gain_per_s",
+                    r.params.axis == 0 ? s.follower.damping_gain_x_per_s : s.follower.damping_gain_y_per_s},
+                   {"mode_hz", s.follower.mode_hz},
+                   {"bandpass_q", s.follower.bandpass_q}};
+  j["resonance_hz"] = m.resonance_hz;
+  j["resonance_gain"] = m.resonance_gain;
+  j["crossover_hz"] = Finite(m.crossover_hz);
+  j["phase_margin_deg"] = Finite(m.phase_margin_deg);
+  j["phase_crossover_hz"] = Finite(m.phase_crossover_hz);
+  j["gain_margin_db"] = Finite(m.gain_margin_db);
+  j["peak_sensitivity"] = m.peak_sensitivity;
+  j["peak_sensitivity_hz"] = m.peak_sensitivity_hz;
+  WriteFileAtomic(dir + "/frf.csv", csv.str());
+  WriteFileAtomic(dir + "/loop.json", j.dump(2) + "\n");
+}
+
+}  // namespace beamguide::sim
