@@ -176,6 +176,147 @@ TEST(Cli, RecordWritesADatasetAndRefusesToOverwriteIt) {
   EXPECT_NE(r.err.find("colour"), std::string::npos) << r.err;
 }
 
+// every column but the timings is the same for the same seed, whatever the thread count
+std::string WithoutTimings(const std::string& csv) {
+  std::stringstream in(csv), out;
+  for (std::string line; std::getline(in, line);) {
+    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+// every frame of two datasets equal: pixels bit for bit, truth, condition, extras, index, time
+void ExpectSameFrames(const std::string& a, const std::string& b, std::size_t every = 1) {
+  const auto fa = ReadAll(*OpenFrameSource(a));
+  const auto fb = ReadAll(*OpenFrameSource(b));
+  ASSERT_EQ(fb.size(), (fa.size() + every - 1) / every) << a << " vs " << b;
+  for (std::size_t j = 0; j < fb.size(); ++j) {
+    const FrameRecord& x = fa[j * every];
+    const FrameRecord& y = fb[j];
+    ASSERT_EQ(x.frame.image.type(), y.frame.image.type());
+    EXPECT_EQ(cv::norm(x.frame.image, y.frame.image, cv::NORM_INF), 0.0) << "frame " << j;
+    EXPECT_EQ(x.frame.index, y.frame.index);
+    EXPECT_EQ(x.frame.time_s, y.frame.time_s);
+    EXPECT_EQ(x.truth.u_px, y.truth.u_px);
+    EXPECT_EQ(x.truth.v_px, y.truth.v_px);
+    EXPECT_EQ(x.truth.signal_e, y.truth.signal_e);
+    EXPECT_EQ(x.truth.beam_on, y.truth.beam_on);
+    EXPECT_EQ(x.condition, y.condition);
+    EXPECT_EQ(x.extras, y.extras);
+  }
+}
+
+// the sweep's conditions render in parallel: the same bytes for 1 and 2 threads,
+// the same frames in raw and PNG storage, and bench --synthetic sees what record wrote
+TEST(Cli, RecordRendersTheSameBytesOnAnyThreadCountAndStorage) {
+  const std::string dir = FreshDir("cli_rec_threads_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  const std::string base = "record --scenario '" + dir + "/sweep.yaml' --out '" + dir;
+  ASSERT_EQ(Cli(base + "/raw1' --format raw --threads 1").code, 0);
+  const Result r2 = Cli(base + "/raw2' --format raw --threads 2");
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  EXPECT_NE(r2.out.find("record: 48 frames in"), std::string::npos) << r2.out;
+  ASSERT_EQ(Cli(base + "/png1' --format png --threads 1").code, 0);
+  EXPECT_EQ(ReadText(dir + "/raw1/frames.raw"), ReadText(dir + "/raw2/frames.raw"));
+  EXPECT_EQ(ReadText(dir + "/raw1/frames.csv"), ReadText(dir + "/raw2/frames.csv"));
+  EXPECT_EQ(fs::file_size(dir + "/raw1/frames.raw"), 32u + 48u * 48u * 40u * 2u);
+  const auto m = OpenFrameSource(dir + "/raw1")->info().manifest;
+  EXPECT_EQ(m.frame_storage, FrameStorage::kRaw);
+  EXPECT_EQ(m.format_version, 2);
+  ExpectSameFrames(dir + "/raw1", dir + "/png1");
+  // raw -> PNG for other tools: the same frames, and the same frames.csv as a PNG recording
+  const Result e = Cli("export '" + dir + "/raw2' --out '" + dir + "/exported'");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("export: 48 frames from dataset"), std::string::npos) << e.out;
+  EXPECT_EQ(ReadText(dir + "/exported/frames.csv"), ReadText(dir + "/png1/frames.csv"));
+  EXPECT_FALSE(cv::imread(dir + "/exported/frames/000047.png", cv::IMREAD_UNCHANGED).empty());
+  ExpectSameFrames(dir + "/raw2", dir + "/exported");
+  // and back to raw: byte for byte the recorded container
+  ASSERT_EQ(Cli("export '" + dir + "/exported' --format raw --out '" + dir + "/back'").code, 0);
+  EXPECT_EQ(ReadText(dir + "/back/frames.raw"), ReadText(dir + "/raw1/frames.raw"));
+  Result self = Cli("export '" + dir + "/raw2' --out '" + dir + "/raw2' --overwrite");
+  EXPECT_EQ(self.code, 2);
+  EXPECT_NE(self.err.find("is the source folder"), std::string::npos) << self.err;
+  EXPECT_EQ(Cli("export '" + dir + "/raw2' --out '" + dir + "/png1'").code, 3);  // holds a dataset
+  EXPECT_EQ(Cli("export '" + dir + "/raw2' --out '" + dir + "/x' --format jpeg").code, 2);
+  EXPECT_EQ(Cli(base + "/y' --format tiff").code, 2);
+  // bench renders the same sweep in memory: its table is the recorded dataset's
+  const std::string opts = " --detectors cog,gauss-mle --no-plots --quiet --threads 2 --out '" + dir;
+  ASSERT_EQ(Cli("bench --synthetic '" + dir + "/sweep.yaml'" + opts + "/bs'").code, 0);
+  ASSERT_EQ(Cli("bench --dataset '" + dir + "/raw1'" + opts + "/bd'").code, 0);
+  EXPECT_EQ(WithoutTimings(ReadText(dir + "/bs/bench.csv")), WithoutTimings(ReadText(dir + "/bd/bench.csv")));
+}
+
+// run --record: raw frames by default, PNG on request, every N-th frame; the
+// same seed records the same frames whatever the storage
+TEST(Cli, RunRecordsRawByDefaultPngOnRequestAndEveryNthFrame) {
+  const std::string dir = FreshDir("cli_run_record_" + std::to_string(::getpid()));
+  const std::string run = std::string("run '") + BEAMGUIDE_SOURCE_DIR +
+                          "/sim/loop/scenarios/impulse_endpoint.yaml' --set duration_s=0.2 --no-plots --quiet --out '" +
+                          dir + "/run' ";
+  Result r = Cli(run + "--record '" + dir + "/raw'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto raw = OpenFrameSource(dir + "/raw");
+  EXPECT_EQ(raw->info().manifest.frame_storage, FrameStorage::kRaw);
+  EXPECT_EQ(raw->info().manifest.extra_columns,
+            (std::vector<std::string>{"theta1_rad", "theta2_rad", "beam_x_m", "beam_y_m", "mode"}));
+  EXPECT_EQ(raw->info().frames, 250);  // 0.2 s of 0.8 ms frames
+  r = Cli(run + "--record '" + dir + "/png3' --record-format png --record-every 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("recorded 84 frames"), std::string::npos) << r.err;
+  EXPECT_EQ(OpenFrameSource(dir + "/png3")->info().manifest.frame_storage, FrameStorage::kPng);
+  ExpectSameFrames(dir + "/raw", dir + "/png3", 3);
+  // the replay of either storage gives the same detections
+  ASSERT_EQ(Cli("replay '" + dir + "/raw' --out '" + dir + "/rep_raw' --quiet").code, 0);
+  ASSERT_EQ(Cli("export '" + dir + "/raw' --out '" + dir + "/png'").code, 0);
+  ASSERT_EQ(Cli("replay '" + dir + "/png' --out '" + dir + "/rep_png' --quiet").code, 0);
+  const std::string det_raw = ReadText(dir + "/rep_raw/detections.csv");
+  std::string det_png = ReadText(dir + "/rep_png/detections.csv");
+  for (std::size_t at; (at = det_png.find("frames/")) != std::string::npos;) {  // only the file cells differ
+    const std::size_t end = det_png.find(',', at);
+    det_png.replace(at, end - at, "frames.raw#" + std::to_string(std::stoll(det_png.substr(at + 7, 6))));
+  }
+  EXPECT_EQ(det_raw, det_png);
+  // bad options are configuration errors
+  r = Cli(run + "--record '" + dir + "/bad' --record-format jpeg");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--record-format must be png or raw (got 'jpeg')"), std::string::npos) << r.err;
+  r = Cli(run + "--record '" + dir + "/bad' --record-every 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--record-every must be >= 1"), std::string::npos) << r.err;
+}
+
+// a raw dataset whose frames.raw lost its end: replay and bench fail naming
+// the file, line and frame, keep what was written, or skip with --skip-bad-frames
+TEST(Cli, TruncatedRawContainerFailsClearlyOrIsSkipped) {
+  const std::string dir = FreshDir("cli_raw_cut_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  ASSERT_EQ(Cli("record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/ds' --frames 3 --format raw").code, 0);
+  const std::string out = dir + "/out";
+  ASSERT_EQ(Cli("replay '" + dir + "/ds' --out '" + out + "' --quiet").code, 0);
+  const std::string good = ReadText(out + "/detections.csv");
+  fs::resize_file(dir + "/ds/frames.raw", 32 + 9 * 48 * 40 * 2 + 100);  // frames 0..8 whole, 9 torn, 10 and 11 gone
+  Result r = Cli("replay '" + dir + "/ds' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("ds/frames.raw (" + dir + "/ds/frames.csv line 11): frame 9 is cut short (a torn write): "
+                       "the file holds 9 whole frames"),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the 9 detections before it are in"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadText(out + "/detections.csv"), good);
+  r = Cli("replay '" + dir + "/ds' --out '" + dir + "/skip' --quiet --skip-bad-frames");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("9 frames from dataset"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("3 bad frames skipped"), std::string::npos) << r.out;
+  r = Cli("bench --dataset '" + dir + "/ds' --detectors cog --out '" + dir + "/bench' --no-plots --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("frame 9 is cut short"), std::string::npos) << r.err;
+  r = Cli("export '" + dir + "/ds' --out '" + dir + "/partial'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("the 9 frames before it are in"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadAll(*OpenFrameSource(dir + "/partial")).size(), 9u);  // a valid dataset of what was read
+}
+
 // one small dataset, then each bad input: its error, exit code 3, and the skip
 TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
   const std::string dir = FreshDir("cli_bad");
@@ -249,16 +390,6 @@ TEST(Cli, ReplaysTheRealFramesAsShipped) {
   const Result r = Cli(std::string("replay '") + BEAMGUIDE_SHARED_DIR + "/realdata/laserbeamsize-hene' --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 frames
-}
-
-// every column but the timings is the same for the same seed, whatever the thread count
-std::string WithoutTimings(const std::string& csv) {
-  std::stringstream in(csv), out;
-  for (std::string line; std::getline(in, line);) {
-    for (int k = 0; k < 2; ++k) line = line.substr(0, line.rfind(','));
-    out << line << "\n";
-  }
-  return out.str();
 }
 
 TEST(Cli, BenchTableIsReproducibleWithTheSameSeed) {

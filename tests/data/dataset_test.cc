@@ -7,7 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <tuple>
 
@@ -476,6 +480,22 @@ TEST(Csv, DoublesRoundTrip) {
     ASSERT_TRUE(ParseDouble(FormatDouble(v), back));
     EXPECT_EQ(back, v);
   }
+  // the text is printf's: the first of %.15g, %.16g, %.17g that reads back exactly
+  Rng rng(9);
+  for (int i = 0; i < 20000; ++i) {
+    const double v = (rng.Uniform() - 0.5) * std::pow(10.0, static_cast<int>(rng.Uniform() * 40.0) - 20);
+    char ref[32];
+    for (int p = 15; p <= 17; ++p) {
+      std::snprintf(ref, sizeof(ref), "%.*g", p, v);
+      if (std::strtod(ref, nullptr) == v) break;
+    }
+    ASSERT_EQ(FormatDouble(v), ref);
+  }
+  EXPECT_EQ(FormatDouble(100000.0), "100000");
+  EXPECT_EQ(FormatDouble(0.1), "0.1");
+  EXPECT_EQ(FormatDouble(1e-05), "1e-05");
+  EXPECT_EQ(FormatDouble(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(FormatDouble(-std::numeric_limits<double>::infinity()), "-inf");
   double x = 0;
   EXPECT_FALSE(ParseDouble("1.5x", x));
   EXPECT_FALSE(ParseDouble("", x));
