@@ -30,6 +30,7 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
   for (size_t i = 0; i < ey.size(); ++i) vibration[i] = ey[i] - ey_steady;
   m.settle_time_s = SettleTime(t, vibration, p.event_time_s, p.settle_band_m);
   m.steady_error_mm = std::fabs(MeanOver(t, ey, s0, s1)) * 1e3;
+  m.steady_vibration_mm = RmsOver(t, vibration, s0, s1) * 1e3;
   m.steady_error_norm_mm = std::hypot(MeanOver(t, ex, s0, s1), MeanOver(t, ey, s0, s1)) * 1e3;
   m.max_error_mm = PeakAbsOver(t, en, p.event_time_s, end) * 1e3;
   m.peak_error_accel_mm = p.accel_window_s[0] >= 0.0

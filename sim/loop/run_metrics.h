@@ -12,6 +12,7 @@ struct RunMetrics {
                                      // band (the paper's vibration amplitude; NaN: never)
   double steady_error_mm = 0.0;      // |mean e_y| over the steady window (flexible axis)
   double steady_error_norm_mm = 0.0; // |mean e| (both axes) over the steady window
+  double steady_vibration_mm = 0.0;  // RMS of e_y about that mean: a limit cycle the mean hides
   double max_error_mm = 0.0;         // max |e| after event_time_s
   double peak_error_accel_mm = 0.0;  // max |e| in the acceleration window (NaN if none)
   double lag_constant_mm = 0.0;         // |mean e| in the constant-speed window: the tracking lag (NaN if none)

@@ -21,10 +21,14 @@
 # the plant's limit, not a choice: above the resonance the phase is gone.
 #
 # At rest the drive's Coulomb friction sticks and the design's linear plant
-# does not exist (the measured response at 1 mm/s is zero): a 125 Hz dither
-# of 0.04 rad/s on joint 2's speed reference keeps the motor sliding. Its
-# motor amplitude (5e-5 rad) is inside the joint-2 backlash dead band, so the
-# tip does not see it; without it an impulse rings ~2.7x longer.
+# does not exist (the measured response at 1 mm/s is zero): a 125 Hz dither on
+# joint 2's speed reference keeps the motor sliding. Its amplitude, 0.08 rad/s,
+# moves the motor by 0.08 / (2 pi 125) = 1.0e-4 rad, the width of the joint-2
+# backlash (0.006 deg = 1.05e-4 rad): the dither then also smooths the dead
+# band. Measured on impulse_endpoint (vibration RMS at 1.5-3 s): no dither
+# 0.020 mm (stick-slip hunting, settles in 0.57 s); 0.04 rad/s breaks stiction
+# but leaves the link free in the dead band, a 2.7 Hz limit cycle of 0.030 mm;
+# 0.08 rad/s: 0.005 mm, settles in 0.23 s. The link does not follow 125 Hz.
 base: koren1987_base.yaml
 controller:
   mode: endpoint
@@ -35,5 +39,5 @@ controller:
     damping_gain_y_per_s: 10.5
     mode_hz: 3.5
     bandpass_q: 0.5
-    dither2_rad_s: 0.04
+    dither2_rad_s: 0.08
     dither_hz: 125
