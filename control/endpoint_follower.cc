@@ -84,7 +84,8 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   previous_qd_ = out.qd_ref_rad_s;
   // dither after the limits: it is not part of the motion the limits protect
   const double phase = 2.0 * M_PI * p.dither_hz * p.period_s * static_cast<double>(tick_++);
-  out.qd_ref_rad_s += std::sin(phase) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
+  out.dither_rad_s = std::sin(phase) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
+  out.qd_ref_rad_s += out.dither_rad_s;
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {

@@ -114,6 +114,7 @@ class EndpointFollower {
     Eigen::Vector2d qd_ref_rad_s = Eigen::Vector2d::Zero();
     Eigen::Vector2d v_T_m_s = Eigen::Vector2d::Zero();  // commanded tool velocity before limits
     Eigen::Vector2d deflection_T_m = Eigen::Vector2d::Zero();  // d_hat (filtered)
+    Eigen::Vector2d dither_rad_s = Eigen::Vector2d::Zero();    // the dither inside qd_ref_rad_s
     bool near_singular = false;
     bool speed_limited = false;
     bool accel_limited = false;

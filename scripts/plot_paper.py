@@ -17,7 +17,11 @@ def load(out, key):
     path = Path(out) / key / "timeseries.csv"
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) if k not in ("mode", "meas_status") else r[k] for r in rows] for k in rows[0]}
+    c = {k: [float(r[k]) if k not in ("mode", "meas_status") else r[k] for r in rows] for k in rows[0]}
+    # the motion command: the speed reference without the stiction dither (125 Hz, zero mean)
+    dither = c.get("qd2_dither_rad_s", [0.0] * len(c["t_s"]))
+    c["qd2_motion_rad_s"] = [q - d for q, d in zip(c["qd2_ref_rad_s"], dither)]
+    return c
 
 
 def band(ax):
@@ -47,14 +51,14 @@ def two_panel(out, keys, labels, title, name, error_column="true_y_mm"):
     for key, label in zip(keys, labels):
         c = load(out, key)
         a1.plot(c["t_s"], c[error_column], lw=1.0, label=label)
-        a2.plot(c["t_s"], c["qd2_ref_rad_s"], lw=1.0, label=label)
+        a2.plot(c["t_s"], c["qd2_motion_rad_s"], lw=1.0, label=label)
         lost = [t for t, m in zip(c["t_s"], c["mode"]) if m in ("lost", "reacquiring", "safe_stop")]
         if lost:
             for a in (a1, a2):
                 a.axvspan(min(lost), max(lost), color="0.9", zorder=0)
     band(a1)
     a1.set_ylabel("tip error (mm)")
-    a2.set_ylabel("joint-2 speed ref (rad/s)")
+    a2.set_ylabel("joint-2 speed ref, no dither (rad/s)")
     a2.set_xlabel("time (s)")
     a1.set_title(title)
     for a in (a1, a2):
@@ -69,12 +73,12 @@ def main(out):
     compare(out, ["impulse_joint", "impulse_endpoint"], ["joint control (Fig. 4)", "endpoint control (Fig. 5)"],
             "true_y_mm", "tip error, flexible axis (mm)", "Impulse response (paper Figs. 4-5)",
             "fig04_05_impulse.png")
-    compare(out, ["impulse_endpoint"], ["endpoint control"], "qd2_ref_rad_s", "joint-2 speed ref (rad/s)",
+    compare(out, ["impulse_endpoint"], ["endpoint control"], "qd2_motion_rad_s", "joint-2 speed ref, no dither (rad/s)",
             "Joint-2 speed reference after the impulse (paper Fig. 6)", "fig06_impulse_speed_ref.png",
             show_band=False)
     compare(out, ["load_joint", "load_endpoint"], ["joint control (Fig. 7)", "endpoint control (Fig. 8)"],
             "true_y_mm", "tip error, flexible axis (mm)", "5 N constant load (paper Figs. 7-8)", "fig07_08_load.png")
-    compare(out, ["load_endpoint"], ["endpoint control"], "qd2_ref_rad_s", "joint-2 speed ref (rad/s)",
+    compare(out, ["load_endpoint"], ["endpoint control"], "qd2_motion_rad_s", "joint-2 speed ref, no dither (rad/s)",
             "Joint-2 speed reference under the 5 N load (paper Fig. 9)", "fig09_load_speed_ref.png",
             show_band=False)
     two_panel(out, ["tracking_paper_along", "tracking_improved_along"], ["1987 law", "improved law"],

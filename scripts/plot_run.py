@@ -64,7 +64,9 @@ def main(folder):
 
     fig, ax = plt.subplots(figsize=(8, 3.6))
     shade_modes(ax, c)
-    ax.plot(t, c["qd2_ref_rad_s"], lw=1.0, label="joint 2")
+    # joint 2 without the stiction dither (zero mean, 125 Hz): the motion command
+    dither = c.get("qd2_dither_rad_s", [0.0] * len(t))
+    ax.plot(t, [q - d for q, d in zip(c["qd2_ref_rad_s"], dither)], lw=1.0, label="joint 2 (no dither)")
     ax.plot(t, c["qd1_ref_rad_s"], lw=1.0, label="joint 1", alpha=0.7)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("speed reference (rad/s)")

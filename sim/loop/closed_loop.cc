@@ -141,6 +141,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
 
     // decide
     Eigen::Vector2d qd = Eigen::Vector2d::Zero();
+    double dither2 = 0.0;
     if (endpoint_mode) {
       supervisor.Update(t, valid);
       if (valid && fresh) theta1.Anchor(manipulator.landing_W(), offset_T, theta2_meas);
@@ -158,7 +159,9 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
         in.offset_valid = valid;
         in.encoder2_count = state.encoder2_counts;
         in.beam_velocity_T_m_s = control::WorldToTool(theta1.theta1_rad() + theta2_meas, cmd.v_W);
-        qd = follower.Step(in).qd_ref_rad_s;
+        const control::EndpointFollower::Output out = follower.Step(in);
+        qd = out.qd_ref_rad_s;
+        dither2 = out.dither_rad_s[1];
       } else if (law == control::ActiveLaw::kFallback) {
         qd = joint.MoveTo(cmd.target_W, {theta1.theta1_rad(), theta2_meas}).qd_ref_rad_s;  // Eq. (2)
       }
@@ -196,6 +199,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
       row.q2_rad = state.q_rad[1];
       row.qd1_ref_rad_s = qd_sent[0];
       row.qd2_ref_rad_s = qd_sent[1];
+      row.qd2_dither_rad_s = dither2;
       row.encoder2 = state.encoder2_counts;
       row.theta1_est_rad = theta1.theta1_rad();
       const Eigen::Vector2d landing = manipulator.landing_W();

@@ -186,6 +186,8 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << "| | ratio joint / endpoint | 1.6 | " << Fmt(ij.settle_time_s / ie.settle_time_s) << " |\n"
     << "| | steady error, joint control (backlash) | visible | " << Fmt(ij.steady_error_mm, 3) << " mm |\n"
     << "| | steady error, endpoint control | vanishes | " << Fmt(ie.steady_error_mm, 3) << " mm |\n"
+    << "| | residual vibration (RMS about it), endpoint control | - | " << Fmt(ie.steady_vibration_mm, 3)
+    << " mm |\n"
     << "| 4.2 constant 5 N load (Figs. 7-9) | deviation, joint control | ~0.6 mm | " << Fmt(lj.steady_error_mm) << " mm |\n"
     << "| | deviation, endpoint control | cancelled | " << Fmt(le.steady_error_mm, 3) << " mm |\n"
     << "| 4.3 tracking 0.1 m/s (Fig. 10), 1987 law, along link 2 | peak error while accelerating | ~2 mm | "
@@ -210,11 +212,15 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << "all runs took " << Fmt(wall_s, 1) << " s of wall time.\n\n"
     << "Settling is measured as the paper did: the time after the event from which the vibration about the "
        "final position stays within 0.12 mm; the final offset is the steady error.\n\n"
+    << "The flexible axis of every endpoint run uses one compensator, designed on the arm's measured "
+       "frequency response (`beamguide identify`, docs/flexible_axis.md): a notch at the 4 Hz resonance of "
+       "the sliding drive and link, and a dither on joint 2 that keeps its motor out of stiction.\n\n"
     << "## Figures\n\n"
     << "- `fig04_05_impulse.png`: tip error along the flexible axis after the impulse, joint vs endpoint control\n"
     << "- `fig06_impulse_speed_ref.png`: joint-2 speed reference after the impulse\n"
     << "- `fig07_08_load.png`, `fig09_load_speed_ref.png`: the 5 N load\n"
-    << "- `fig10_tracking.png`: tracking error and joint-2 speed reference\n"
+    << "- `fig10_tracking.png`: tracking error and joint-2 speed reference, along link 2\n"
+    << "- `fig10b_tracking_across.png`: the same across link 2 (the flexible axis)\n"
     << "- `fig11_reacquisition.png`: loss, autonomous motion and re-acquisition\n";
   return o.str();
 }

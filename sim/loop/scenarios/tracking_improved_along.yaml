@@ -5,4 +5,5 @@
 base: tracking_paper_along.yaml
 name: tracking-improved-along
 controller:
-  follower: {kp_x_per_s: 60, ki_x_per_s2: 600, feedforward_gain: 1.0}
+  # kp_y and g: back to endpoint_control.yaml's design point (its margins)
+  follower: {kp_x_per_s: 60, ki_x_per_s2: 600, feedforward_gain: 1.0, kp_y_per_s: 15, damping_gain_y_per_s: 10.5}
