@@ -50,8 +50,8 @@ TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
 }
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
-// along link 2: about 1 to 3 mm while accelerating (measured 1.17) and 0.3 to
-// 0.7 mm at constant speed (measured 0.64 lag, 0.67 RMS; paper: 2 and
+// along link 2: about 1 to 3 mm while accelerating (measured 1.14) and 0.3 to
+// 0.7 mm at constant speed (measured 0.66 lag, 0.68 RMS; paper: 2 and
 // 0.5 mm). The improved law (integral + announced velocity as feed-forward,
 // with the flexible-axis compensator designed on the measured response)
 // stays under the 0.05 mm at constant speed in both directions, lag
