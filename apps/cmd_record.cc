@@ -18,6 +18,7 @@
 //     read_noise_e: [5]
 //     blur_px: [0]          # spot travel along u during the exposure
 #include <CLI/CLI.hpp>
+#include <sys/mman.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -107,6 +108,20 @@ std::string UtcNow() {
   char buf[32];
   std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
+}
+
+// Asks for transparent huge pages under a large image (Linux, THP in madvise
+// mode): one page fault per 2 MB instead of one per 4 kB. Harmless elsewhere.
+void AdviseHugePages(const cv::Mat& m) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = reinterpret_cast<std::uintptr_t>(m.data);
+  const std::uintptr_t end = begin + m.total() * m.elemSize();
+  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1), hi = end & ~(kHuge - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#else
+  (void)m;
+#endif
 }
 
 }  // namespace
@@ -199,6 +214,14 @@ std::vector<data::FrameRecord> Sweep::RenderCondition(std::size_t i) const {
   Rng noise = root.Split("noise/" + id);
   std::vector<data::FrameRecord> out(static_cast<std::size_t>(p.frames_per_condition));
   std::int64_t index = static_cast<std::int64_t>(i) * p.frames_per_condition;  // over the whole sweep
+  // the condition's frames live in one block, rendered through one scratch
+  // frame: a fresh 32 kB image per frame cost 8 page faults, more than the
+  // rendering itself on this VM (bench keeps every frame in memory)
+  const int w = p.renderer.camera.width_px, h = p.renderer.camera.height_px;
+  cv::Mat block(p.frames_per_condition * h, w, CV_16UC1);
+  AdviseHugePages(block);
+  sim::CameraRender scratch;
+  int k = 0;
   for (auto& rec : out) {
     // true centre (mid-exposure) uniform around the image centre; blur along u
     const double u = camera.u0_px() + positions.Uniform(-p.range_px, p.range_px);
@@ -208,10 +231,15 @@ std::vector<data::FrameRecord> Sweep::RenderCondition(std::size_t i) const {
     end = start;
     camera.PixelToDetector(u - 0.5 * c.blur, v, start.x_D_m, start.y_D_m);
     camera.PixelToDetector(u + 0.5 * c.blur, v, end.x_D_m, end.y_D_m);
-    sim::CameraRender r = renderer.Render(start, end, index, static_cast<double>(index) * rp.frame_period_s, noise);
-    rec.frame = std::move(r.frame);
+    renderer.RenderInto(start, end, index, static_cast<double>(index) * rp.frame_period_s, noise, scratch);
+    rec.frame.image = block.rowRange(k * h, (k + 1) * h);
+    scratch.frame.image.copyTo(rec.frame.image);
+    rec.frame.index = scratch.frame.index;
+    rec.frame.time_s = scratch.frame.time_s;
+    rec.frame.bit_depth = scratch.frame.bit_depth;
     rec.has_truth = true;
-    rec.truth = r.truth;
+    rec.truth = scratch.truth;
+    ++k;
     rec.condition = id;
     rec.file = id + "#" + std::to_string(index);
     ++index;

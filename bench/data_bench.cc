@@ -1,7 +1,8 @@
-// data/ throughput: decoding a folder of 128x128 16-bit PNG frames against
-// replaying it with cog (target: detection adds < 20 % to decoding), the
-// detector benchmark on 1 and 2 threads, and the cost of recording frames
-// with DatasetWriter next to rendering them (target: < 2x slowdown).
+// data/ throughput: reading 128x128 16-bit frames (a PNG folder, or a
+// dataset's raw frame container) against replaying them with cog (target:
+// detection adds < 20 % to decoding), the detector benchmark on 1 and 2
+// threads, and the cost of recording frames with DatasetWriter next to
+// rendering them, as PNG or raw (target: < 2x slowdown).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -58,8 +59,29 @@ std::string Folder() {
   return d.string();
 }
 
+// the same frames as a dataset with raw storage (frames.raw), made once
+std::string RawDataset() {
+  const fs::path d = fs::temp_directory_path() / "beamguide_data_bench_raw";
+  static bool made = false;
+  if (!made) {
+    made = true;
+    fs::remove_all(d);
+    auto src = data::OpenFrameSource(Folder());
+    data::DatasetManifest m = src->info().manifest;
+    m.frame_storage = data::FrameStorage::kRaw;
+    data::DatasetWriter w(d.string(), m);
+    data::FrameRecord rec;
+    while (src->Next(rec)) w.Append(rec.frame, nullptr);
+    w.Finish();
+  }
+  return d.string();
+}
+
+// arg 0: the source, 0 = PNG folder, 1 = raw dataset
+std::string Source(const benchmark::State& state) { return state.range(0) ? RawDataset() : Folder(); }
+
 void BM_DecodeOnly(benchmark::State& state) {
-  const std::string dir = Folder();
+  const std::string dir = Source(state);
   for (auto _ : state) {
     auto src = data::OpenFrameSource(dir);
     data::FrameRecord rec;
@@ -67,24 +89,31 @@ void BM_DecodeOnly(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * kFrames);
 }
-BENCHMARK(BM_DecodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DecodeOnly)->ArgName("raw")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// replay with cog; arg 1 = decode on a prefetch thread
+// replay with cog; arg 0 the source (0 PNG folder, 1 raw dataset), arg 1 = decode on a prefetch thread
 void BM_ReplayCog(benchmark::State& state) {
-  const std::string dir = Folder();
+  const std::string dir = Source(state);
   const vision::CameraModel camera(RendererParams().camera);
   auto cog = vision::MakeSpotDetector("cog", camera);
   std::int64_t found = 0;
   for (auto _ : state) {
     auto src = data::OpenFrameSource(dir);
-    if (state.range(0)) src = data::Prefetch(std::move(src), 32);
+    if (state.range(1)) src = data::Prefetch(std::move(src), 32);
     data::FrameRecord rec;
     while (src->Next(rec)) found += cog->Detect(rec.frame).found() ? 1 : 0;
   }
   state.SetItemsProcessed(state.iterations() * kFrames);
   state.counters["found_fraction"] = static_cast<double>(found) / static_cast<double>(state.iterations() * kFrames);
 }
-BENCHMARK(BM_ReplayCog)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReplayCog)
+    ->ArgNames({"raw", "prefetch"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // cog alone on frames already in memory
 void BM_CogOnly(benchmark::State& state) {
@@ -113,8 +142,8 @@ void BM_BenchThreads(benchmark::State& state) {
 }
 BENCHMARK(BM_BenchThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// rendering frames, without and with recording them (arg: 0 none, 1 writer in
-// the calling thread, 2 writer on its background thread)
+// rendering frames, without and with recording them. arg 0: 0 no writer, 1
+// writer in the calling thread, 2 writer on its background thread; arg 1: 0 PNG, 1 raw
 void BM_RenderAndRecord(benchmark::State& state) {
   const sim::CameraRenderer renderer(RendererParams());
   data::DatasetManifest m;
@@ -122,6 +151,7 @@ void BM_RenderAndRecord(benchmark::State& state) {
   m.bit_depth = 12;
   m.camera = RendererParams().camera;
   m.has_truth = true;
+  m.frame_storage = state.range(1) ? data::FrameStorage::kRaw : data::FrameStorage::kPng;
   m.extra_columns = {"theta1_rad", "theta2_rad", "mode"};
   const fs::path dir = fs::temp_directory_path() / "beamguide_data_bench_record";
   Rng rng(2);
@@ -145,6 +175,14 @@ void BM_RenderAndRecord(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * kFrames);
 }
-BENCHMARK(BM_RenderAndRecord)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderAndRecord)
+    ->ArgNames({"writer", "raw"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
