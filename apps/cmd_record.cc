@@ -206,8 +206,14 @@ std::vector<data::FrameRecord> Sweep::RenderCondition(std::size_t i) const {
   rp.read_noise_e = c.read_noise;
   rp.dark_current_e_per_s = 0.0;
   rp.ambient_e_per_px_per_s = c.background / rp.exposure_s;
-  rp.beam_power_w = 1e-3;
-  const double signal_per_mw = sim::CameraRenderer(rp, root.Split("fixed-pattern")).signal_e();
+  // the signal of 1 mW, from a probe without background or read noise: the
+  // signal depends on the optics only, and the noise tables are what makes a
+  // renderer slow to build (about 8 ms at 50 e-/px)
+  sim::CameraRenderer::Params probe = rp;
+  probe.beam_power_w = 1e-3;
+  probe.ambient_e_per_px_per_s = 0.0;
+  probe.read_noise_e = 0.0;
+  const double signal_per_mw = sim::CameraRenderer(probe, root.Split("fixed-pattern")).signal_e();
   rp.beam_power_w = 1e-3 * c.signal / signal_per_mw;
   const sim::CameraRenderer renderer(rp, root.Split("fixed-pattern"));
   Rng positions = root.Split("positions/" + id);
