@@ -98,6 +98,7 @@ int Run(const RunOptions& o) {
               scenario.sensor_type.c_str(), scenario.detector_name.c_str());
   PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");
   PrintMetric("steady error, flexible axis", m.steady_error_mm, "mm");
+  PrintMetric("steady vibration (RMS)", m.steady_vibration_mm, "mm");
   PrintMetric("max error", m.max_error_mm, "mm");
   PrintMetric("peak error, acceleration", m.peak_error_accel_mm, "mm");
   PrintMetric("lag at constant speed", m.lag_constant_mm, "mm");
