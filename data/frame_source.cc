@@ -294,10 +294,10 @@ class DatasetSource final : public FrameSource {
       return false;
     }
     const std::string container = rec.file.substr(0, hash);
-    fs::path full;
-    if (!Inside(container, where, full)) return false;
     auto it = raw_.find(container);
-    if (it == raw_.end()) {
+    if (it == raw_.end()) {  // checked and opened once per container
+      fs::path full;
+      if (!Inside(container, where, full)) return false;
       try {
         it = raw_.emplace(container, std::make_unique<RawFrameReader>(full.string(), m.width_px, m.height_px,
                                                                        m.bit_depth)).first;
@@ -308,7 +308,7 @@ class DatasetSource final : public FrameSource {
     }
     std::string reason;
     if (!it->second->Read(slot, rec.frame.image, reason)) {
-      Bad(full.string() + " (" + where + "): " + reason);
+      Bad(it->second->path() + " (" + where + "): " + reason);
       return false;
     }
     return true;
