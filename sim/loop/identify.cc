@@ -147,6 +147,10 @@ LoopMargins ComputeMargins(const std::vector<FrequencyResponsePoint>& pts) {
 
 FrequencyResponse MeasureFrequencyResponse(const Scenario& s, const FrequencyResponseParams& params) {
   params.Validate();
+  if (params.max_frequency_hz >= 0.25 / s.control_period_s) {
+    throw ConfigError("identify: max_frequency_hz must stay below a quarter of the control rate (" +
+                      std::to_string(0.25 / s.control_period_s) + " Hz for " + s.source + ")");
+  }
   FrequencyResponse r;
   r.params = params;
   r.delay_s = params.delay_s >= 0.0 ? params.delay_s : MeasurementDelay(s);

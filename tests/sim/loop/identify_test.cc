@@ -112,6 +112,9 @@ TEST(Identify, BadParametersAreErrors) {
   p.max_frequency_hz = 0.1;  // below min
   EXPECT_THROW(MeasureFrequencyResponse(Load("tracking_improved_across"), p), ConfigError);
   p = {};
+  p.max_frequency_hz = 400.0;  // above a quarter of the 1250 Hz control rate
+  EXPECT_THROW(MeasureFrequencyResponse(Load("tracking_improved_across"), p), ConfigError);
+  p = {};
   p.amplitude_m_s = -1.0;
   EXPECT_THROW(MeasureFrequencyResponse(Load("tracking_improved_across"), p), ConfigError);
 }
