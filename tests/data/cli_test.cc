@@ -405,6 +405,11 @@ TEST(Cli, BenchTableIsReproducibleWithTheSameSeed) {
   const std::string ta = ReadText(dir + "/a/bench.csv");
   EXPECT_EQ(std::count(ta.begin(), ta.end(), '\n'), 1 + 3 * 4);
   EXPECT_EQ(WithoutTimings(ta), WithoutTimings(ReadText(dir + "/b/bench.csv")));
+  // the frames themselves: rendered on 2 threads or 1, every per-frame error is the same
+  const std::string errors = ReadText(dir + "/a/errors.csv");
+  EXPECT_GT(std::count(errors.begin(), errors.end(), '\n'), 100);
+  EXPECT_EQ(errors, ReadText(dir + "/b/errors.csv"));
+  EXPECT_NE(errors, ReadText(dir + "/c/errors.csv"));
   EXPECT_NE(WithoutTimings(ta), WithoutTimings(ReadText(dir + "/c/bench.csv")));
   // bench.json has the documented shape
   const auto j = nlohmann::json::parse(ReadText(dir + "/a/bench.json"));
