@@ -161,7 +161,7 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
     ++pending_;
     // wake the worker for a full batch only: a wake-up per frame would cost
     // a system call and a context switch per frame
-    wake = worker_idle_ && queue_.size() >= static_cast<std::size_t>(params_.batch_frames);
+    wake = worker_idle_ && queue_.size() >= BatchFrames();
   }
   if (wake) cv_.notify_all();
 }
@@ -220,10 +220,14 @@ void DatasetWriter::WorkerLoop() {
     {
       std::unique_lock<std::mutex> lock(mutex_);
       worker_idle_ = true;
-      // a full batch, Finish(), the destructor, or 20 ms without either
-      cv_.wait_for(lock, std::chrono::milliseconds(20), [&] {
-        return stop_ || flush_now_ || queue_.size() >= static_cast<std::size_t>(params_.batch_frames);
-      });
+      if (flush_now_ && queue_.empty()) {
+        // finished: no frame will come, sleep until the destructor
+        cv_.wait(lock, [&] { return stop_; });
+      } else {
+        // a full batch, Finish(), the destructor, or 20 ms without either
+        cv_.wait_for(lock, std::chrono::milliseconds(20),
+                     [&] { return stop_ || flush_now_ || queue_.size() >= BatchFrames(); });
+      }
       worker_idle_ = false;
       if (queue_.empty()) {
         if (stop_) return;

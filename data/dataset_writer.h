@@ -25,6 +25,7 @@
 // order "pixels before the row that names them".
 #pragma once
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdio>
@@ -105,6 +106,10 @@ class DatasetWriter {
   // writes the frames of `jobs`, then their rows (the rows only once every frame is whole)
   void WriteJobs(std::deque<Job>& jobs);
   void WorkerLoop();
+  // frames that make the worker start writing (never more than the queue holds)
+  std::size_t BatchFrames() const {
+    return static_cast<std::size_t>(std::min(params_.batch_frames, params_.queue_frames));
+  }
   void RethrowWorkerError();
 
   std::string folder_;

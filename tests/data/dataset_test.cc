@@ -1,5 +1,6 @@
 // DatasetWriter + dataset reader: bit-for-bit round trip, crash safety, manifest validation.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <thread>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -145,6 +148,32 @@ INSTANTIATE_TEST_SUITE_P(Writer, RoundTrip,
                            return std::string(std::get<0>(info.param) ? "background_" : "inline_") +
                                   ToString(std::get<1>(info.param));
                          });
+
+// the background writer with a queue smaller than its batch still writes
+// every frame, and once finished its thread sleeps instead of spinning
+TEST(DatasetWriter, TinyQueueWritesEverythingAndTheFinishedWorkerSleeps) {
+  const std::string dir = FreshDir("tiny_queue");
+  DatasetWriter::Params p;
+  p.queue_frames = 3;
+  p.batch_frames = 32;
+  DatasetManifest m = TestManifest();
+  m.frame_storage = FrameStorage::kRaw;
+  DatasetWriter w(dir, m, p);
+  const Written written = WriteFrames(w, 40, 5);
+  EXPECT_EQ(w.Finish(), 40);
+  const auto all = ReadAll(*OpenFrameSource(dir));
+  ASSERT_EQ(all.size(), 40u);
+  EXPECT_EQ(cv::norm(all[39].frame.image, written.frames[39].image, cv::NORM_INF), 0.0);
+  // the writer (and its thread) still alive: 300 ms of wall, next to no CPU
+  auto cpu_s = [] {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  const double before = cpu_s();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_LT(cpu_s() - before, 0.1);
+}
 
 // raw frames are little-endian uint16 after a 32-byte header, whatever the host
 TEST(RawFrames, ByteLayoutIsDocumented) {
