@@ -28,6 +28,23 @@ class Biquad {
     return f;
   }
 
+  // Any H(s) = (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0) by the bilinear
+  // transform, pre-warped at prewarp_hz.
+  static Biquad Bilinear(double n2, double n1, double n0, double d2, double d1, double d0, double prewarp_hz,
+                         double period_s) {
+    const double w = 2.0 * M_PI * prewarp_hz;
+    const double k = w / std::tan(w * period_s / 2.0);
+    const double k2 = k * k;
+    const double d = d2 * k2 + d1 * k + d0;
+    Biquad f;
+    f.b0_ = (n2 * k2 + n1 * k + n0) / d;
+    f.b1_ = 2.0 * (n0 - n2 * k2) / d;
+    f.b2_ = (n2 * k2 - n1 * k + n0) / d;
+    f.a1_ = 2.0 * (d0 - d2 * k2) / d;
+    f.a2_ = (d2 * k2 - d1 * k + d0) / d;
+    return f;
+  }
+
   // Direct form II transposed.
   double Step(double x) {
     const double y = b0_ * x + s1_;

@@ -15,6 +15,9 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(ki_y_per_s2, "follower.ki_y_per_s2");
   RequireInRange(feedforward_gain, 0.0, 2.0, "follower.feedforward_gain");
   RequirePositive(max_integral_m_s, "follower.max_integral_m_s");
+  RequireInRange(feedforward_inverse_mode_hz, 0.0, 0.2 / period_s, "follower.feedforward_inverse_mode_hz");
+  RequireInRange(feedforward_inverse_damping, 0.0, 2.0, "follower.feedforward_inverse_damping");
+  RequireInRange(feedforward_inverse_rolloff_hz, 1e-3, 0.45 / period_s, "follower.feedforward_inverse_rolloff_hz");
   RequireNonNegative(damping_gain_x_per_s, "follower.damping_gain_x_per_s");
   RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
   RequireInRange(mode_hz, 1e-3, 0.45 / period_s, "follower.mode_hz");
@@ -38,6 +41,14 @@ void EndpointFollower::Reset() {
   tick_ = 0;
   bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, params_.period_s);
   bandpass_y_ = bandpass_x_;
+  feedforward_inverse_y_ = Biquad();
+  if (params_.feedforward_inverse_mode_hz > 0.0) {
+    const double w = 2.0 * M_PI * params_.feedforward_inverse_mode_hz;
+    const double wf = 2.0 * M_PI * params_.feedforward_inverse_rolloff_hz;
+    feedforward_inverse_y_ = Biquad::Bilinear(1.0, 2.0 * params_.feedforward_inverse_damping * w, w * w,
+                                              w * w / (wf * wf), 2.0 * w * w / wf, w * w,
+                                              params_.feedforward_inverse_mode_hz, params_.period_s);
+  }
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {
@@ -49,7 +60,9 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   const Eigen::Vector2d ki(p.ki_x_per_s2, p.ki_y_per_s2);
   Eigen::Vector2d integral_term = ki.cwiseProduct(integral_m_);
   Output out;
-  out.v_T_m_s = kp.cwiseProduct(e) + integral_term + p.feedforward_gain * in.beam_velocity_T_m_s;
+  Eigen::Vector2d v_ff = p.feedforward_gain * in.beam_velocity_T_m_s;
+  v_ff.y() = feedforward_inverse_y_.Step(v_ff.y());  // model-inverse shaping (identity when off)
+  out.v_T_m_s = kp.cwiseProduct(e) + integral_term + v_ff;
 
   // deflection estimate d_hat = -BP(e) (see the header)
   if (in.offset_valid) deflection_ = {-bandpass_x_.Step(e.x()), -bandpass_y_.Step(e.y())};

@@ -65,6 +65,12 @@ class EndpointFollower {
     double ki_x_per_s2 = 0.0;        // integral gains
     double ki_y_per_s2 = 0.0;
     double feedforward_gain = 0.0;   // 0: no feed-forward of the beam velocity, 1: full
+    // Model-inverse shaping of the flexible axis' feed-forward (0 Hz: off):
+    // the announced v_y goes through (s^2 + 2 z w s + w^2) / (w^2 (1 + s/w_f)^2),
+    // the inverse of the arm's identified resonance (w, z) rolled off at w_f.
+    double feedforward_inverse_mode_hz = 0.0;
+    double feedforward_inverse_damping = 0.2;
+    double feedforward_inverse_rolloff_hz = 20.0;
     double max_integral_m_s = 0.25;  // clamp on each integral term's contribution (m/s)
     double damping_gain_x_per_s = 0.0;   // deflection feedback g (0: the paper's law)
     double damping_gain_y_per_s = 0.0;
@@ -89,6 +95,9 @@ class EndpointFollower {
       v("ki_x_per_s2", ki_x_per_s2);
       v("ki_y_per_s2", ki_y_per_s2);
       v("feedforward_gain", feedforward_gain);
+      v("feedforward_inverse_mode_hz", feedforward_inverse_mode_hz);
+      v("feedforward_inverse_damping", feedforward_inverse_damping);
+      v("feedforward_inverse_rolloff_hz", feedforward_inverse_rolloff_hz);
       v("max_integral_m_s", max_integral_m_s);
       v("damping_gain_x_per_s", damping_gain_x_per_s);
       v("damping_gain_y_per_s", damping_gain_y_per_s);
@@ -137,6 +146,7 @@ class EndpointFollower {
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
   // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;
+  Biquad feedforward_inverse_y_;  // identity unless feedforward_inverse_mode_hz > 0
   Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
   std::int64_t tick_ = 0;  // dither phase
 };

@@ -185,11 +185,11 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << "| | same, endpoint control | 0.75 s | " << Fmt(ie.settle_time_s) << " s |\n"
     << "| | ratio joint / endpoint | 1.6 | " << Fmt(ij.settle_time_s / ie.settle_time_s) << " |\n"
     << "| | steady error, joint control (backlash) | visible | " << Fmt(ij.steady_error_mm, 3) << " mm |\n"
-    << "| | steady error, endpoint control | vanishes | " << Fmt(ie.steady_error_mm, 3) << " mm |\n"
-    << "| | residual vibration (RMS about it), endpoint control | - | " << Fmt(ie.steady_vibration_mm, 3)
+    << "| | steady error, endpoint control | vanishes | " << Fmt(ie.steady_error_mm, 4) << " mm |\n"
+    << "| | residual vibration (RMS about it), endpoint control | - | " << Fmt(ie.steady_vibration_mm, 4)
     << " mm |\n"
     << "| 4.2 constant 5 N load (Figs. 7-9) | deviation, joint control | ~0.6 mm | " << Fmt(lj.steady_error_mm) << " mm |\n"
-    << "| | deviation, endpoint control | cancelled | " << Fmt(le.steady_error_mm, 3) << " mm |\n"
+    << "| | deviation, endpoint control | cancelled | " << Fmt(le.steady_error_mm, 4) << " mm |\n"
     << "| 4.3 tracking 0.1 m/s (Fig. 10), 1987 law, along link 2 | peak error while accelerating | ~2 mm | "
     << Fmt(tp.peak_error_accel_mm) << " mm |\n"
     << "| | error at constant speed: lag (mean) / RMS | ~0.5 mm | " << Fmt(tp.lag_constant_mm) << " / "

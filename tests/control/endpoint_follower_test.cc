@@ -233,6 +233,44 @@ TEST(EndpointFollower, DitherIsAZeroMeanSineAfterTheLimits) {
   EXPECT_EQ(peak1, 0.0);
 }
 
+// The flexible axis' model-inverse feed-forward: a constant announced speed
+// passes unchanged, and at the model's resonance the gain is the inverse of
+// the resonance's, 2 zeta, times the roll-off 1 / (1 + (f / f_r)^2).
+TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
+  EndpointFollower::Params p;
+  p.feedforward_gain = 1.0;
+  p.feedforward_inverse_mode_hz = 1.0 / (300 * kDt);  // 4.1667 Hz: 300 ticks a period
+  p.feedforward_inverse_damping = 0.22;
+  p.feedforward_inverse_rolloff_hz = 10.0;
+  p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
+  p.limits.max_speed1_rad_s = p.limits.max_speed2_rad_s = 1e9;
+  EndpointFollower constant(p);
+  EndpointFollower::Output out;
+  for (int k = 0; k < 2000; ++k) {
+    EndpointFollower::Input in;
+    in.encoder2_count = 128;
+    in.beam_velocity_T_m_s = {0.0, 0.1};
+    out = constant.Step(in);
+  }
+  EXPECT_NEAR(out.v_T_m_s.y(), 0.1, 1e-9);
+  EndpointFollower sine(p);
+  const double w = 2 * M_PI * p.feedforward_inverse_mode_hz;
+  std::complex<double> num = 0, den = 0;
+  for (int k = 0; k < 60 * 300; ++k) {
+    EndpointFollower::Input in;
+    in.encoder2_count = 128;
+    in.beam_velocity_T_m_s = {0.0, 0.01 * std::cos(w * k * kDt)};
+    out = sine.Step(in);
+    if (k >= 30 * 300) {
+      const std::complex<double> phasor = std::polar(1.0, -w * k * kDt);
+      num += out.v_T_m_s.y() * phasor;
+      den += in.beam_velocity_T_m_s.y() * phasor;
+    }
+  }
+  const double ratio = p.feedforward_inverse_mode_hz / p.feedforward_inverse_rolloff_hz;
+  EXPECT_NEAR(std::abs(num / den), 2 * 0.22 / (1 + ratio * ratio), 0.01);
+}
+
 TEST(EndpointFollower, BadParametersNameTheField) {
   auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
     try {

@@ -29,6 +29,10 @@
 # 0.020 mm (stick-slip hunting, settles in 0.57 s); 0.04 rad/s breaks stiction
 # but leaves the link free in the dead band, a 2.7 Hz limit cycle of 0.030 mm;
 # 0.08 rad/s: 0.005 mm, settles in 0.23 s. The link does not follow 125 Hz.
+# Joint 1 (no backlash, 2 N m of friction) gets 0.04 rad/s: without it the
+# arm, back at rest after a move, hunts at 1.7 Hz by +-0.2 mm (square path);
+# with it every endpoint run ends within 0.005 mm (impulse: vibration RMS
+# 0.001 mm, settling 0.38 s instead of 0.23 s).
 base: koren1987_base.yaml
 controller:
   mode: endpoint
@@ -39,5 +43,6 @@ controller:
     damping_gain_y_per_s: 10.5
     mode_hz: 3.5
     bandpass_q: 0.5
+    dither1_rad_s: 0.04
     dither2_rad_s: 0.08
     dither_hz: 125

@@ -2,7 +2,7 @@
 # dwell at each corner, under endpoint control with the tracking gains.
 base: tracking_improved_along.yaml
 name: square-path
-duration_s: 6.5
+duration_s: 7.5
 guidance:
   program:
     segments:
@@ -15,4 +15,9 @@ guidance:
       - {type: dwell, duration_s: 0.2}
       - {type: line, to_m: [0.30, 0.75], speed_m_per_s: 0.05, accel_m_per_s2: 0.5}
       - {type: dwell, duration_s: 0.8}
-metrics: {event_time_s: 0.3, steady_window_s: [6.0, 6.5]}
+# Smooth path (accelerations of 0.5 m/s^2): the flexible axis' feed-forward
+# goes through the inverse of the identified 4.1 Hz resonance
+# (docs/flexible_axis.md, section 5).
+controller:
+  follower: {feedforward_inverse_mode_hz: 4.1, feedforward_inverse_damping: 0.22, feedforward_inverse_rolloff_hz: 10}
+metrics: {event_time_s: 0.3, steady_window_s: [7.0, 7.5]}

@@ -22,8 +22,8 @@ RunMetrics RunPaperScenario(const std::string& name) {
 
 // Section 4.1: joint control rings for about the paper's 1.2 s (measured
 // 1.14 s); endpoint control settles faster by more than the paper's ratio
-// 1.2 / 0.75 = 1.6 (measured 0.23 s, ratio 5.0) and ends without the
-// backlash's steady error (measured 0.0003 mm against 0.024 mm).
+// 1.2 / 0.75 = 1.6 (measured 0.38 s, ratio 3.0) and ends without the
+// backlash's steady error (measured 0.0002 mm against 0.024 mm).
 TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   const RunMetrics joint = RunPaperScenario("impulse_joint");
   const RunMetrics endpoint = RunPaperScenario("impulse_endpoint");
@@ -33,20 +33,20 @@ TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   EXPECT_GE(joint.settle_time_s / endpoint.settle_time_s, 1.6);
   EXPECT_LT(endpoint.steady_error_mm, 0.02);
   // and no limit cycle hides behind that mean (a dither smaller than the
-  // backlash left a 2.7 Hz cycle of 0.03 mm RMS; measured 0.004 mm)
+  // backlash left a 2.7 Hz cycle of 0.03 mm RMS; measured 0.001 mm)
   EXPECT_LT(endpoint.steady_vibration_mm, 0.01);
   EXPECT_GT(joint.max_error_mm, 0.2);  // the impulse really moved the tip
 }
 
 // Section 4.2: 5 N along the flexible axis. Joint control: 0.6 +- 0.1 mm
 // (measured 0.68: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
-// control pulls the tip back under 0.05 mm (measured 0.003 mm at 2.5-3 s).
+// control pulls the tip back under 0.05 mm (measured 0.0000 mm at 2.5-3 s).
 TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
   const RunMetrics joint = RunPaperScenario("load_joint");
   const RunMetrics endpoint = RunPaperScenario("load_endpoint");
   EXPECT_NEAR(joint.steady_error_mm, 0.6, 0.1);
   EXPECT_LT(endpoint.steady_error_mm, 0.05);
-  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);  // measured 0.003 mm
+  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);  // measured 0.0006 mm
 }
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
@@ -55,7 +55,7 @@ TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
 // 0.5 mm). The improved law (integral + announced velocity as feed-forward,
 // with the flexible-axis compensator designed on the measured response)
 // stays under the 0.05 mm at constant speed in both directions, lag
-// and RMS alike (measured RMS 0.004 along, 0.016 across; before the design
+// and RMS alike (measured RMS 0.005 along, 0.017 across; before the design
 // the 3.3 Hz ringing left 0.20 and 0.46 mm).
 TEST(PaperExperiments, TrackingTheMovingBeam) {
   const RunMetrics paper = RunPaperScenario("tracking_paper_along");
@@ -94,6 +94,19 @@ TEST(PaperExperiments, ToleranceErrorsHurtJointControlOnly) {
   const RunMetrics jm = ComputeMetrics(joint, RunScenario(joint));
   EXPECT_NEAR(jm.final_error_mm, predicted_mm, 0.05 * predicted_mm);
   EXPECT_LT(RunPaperScenario("tolerance_endpoint").final_error_mm, 0.1);
+}
+
+// The smooth move of the tolerance run (0.5 m/s^2 ramps): the model-inverse
+// feed-forward of the flexible axis halves the transient (measured 0.64 mm
+// against 1.6 mm without it).
+TEST(PaperExperiments, ModelInverseFeedForwardHalvesTheRampTransients) {
+  const std::string file = std::string(BEAMGUIDE_SCENARIOS) + "/tolerance_endpoint.yaml";
+  const Scenario with = LoadScenario(file);
+  const Scenario without = LoadScenario(file, {"controller.follower.feedforward_inverse_mode_hz=0"});
+  const double with_mm = ComputeMetrics(with, RunScenario(with)).max_error_mm;
+  const double without_mm = ComputeMetrics(without, RunScenario(without)).max_error_mm;
+  EXPECT_LT(with_mm, 0.8);
+  EXPECT_GT(without_mm, 1.2);
 }
 
 }  // namespace
