@@ -349,12 +349,19 @@ ArmPlant::Params ArmPlant::Params::Preset(const std::string& name) {
   p.joint2.velocity_integral_gain_n_m_per_rad = 3000.0;
   p.joint2.gear_stiffness_n_m_per_rad = 1.0e5;
   p.joint2.gear_damping_ratio = 0.2;
-  p.joint2.backlash_rad = 0.05 * kPi / 180.0;
+  // a 0.08 mm dead band at the tip: a visible steady error under joint control,
+  // small enough that 5 N under joint control stays at the paper's ~0.6 mm
+  // (0.60 link + 0.04 half dead band + 0.03 gear)
+  p.joint2.backlash_rad = 0.006 * kPi / 180.0;
   p.joint2.motor_friction_n_m = 1.0;
   p.joint2.link_friction_n_m = 0.5;
   p.joint2.link_friction_smoothing_rad_s = 0.05;
   p.joint2.encoder_enabled = true;
   p.joint2.encoder.counts_per_rev = 512;
+  // a lightly damped aluminium link: joint control's impulse vibration then
+  // takes about the paper's 1.2 s to fall inside 0.12 mm
+  p.link2.damping_ratio = 0.02;
+  p.link2.higher_modes_damping_ratio = 0.02;
   if (name == "koren1987") {
     p.link2.first_mode_hz = 6.0;
     p.link2.tip_stiffness_n_per_mm = 5.0 / 0.6;  // 5 N -> 0.6 mm

@@ -6,21 +6,13 @@
 seed: 1
 control_period_s: 0.0008
 arm:
+  # the paper's arm exactly as `beamguide arm inspect --preset koren1987`
+  # measures it: link damping 0.02 (joint control's impulse rings ~1.2 s),
+  # joint-2 backlash 0.006 deg (a 0.08 mm dead band at the tip: 5 N under
+  # joint control gives 0.68 mm), the coarse 512-count joint-2 encoder
   preset: koren1987
   initial_q1_deg: 0
   initial_q2_deg: 90
-  link2:
-    # a lightly damped aluminium link: with it, joint control's impulse
-    # vibration takes about the paper's 1.2 s to fall inside 0.12 mm
-    damping_ratio: 0.02
-    higher_modes_damping_ratio: 0.02
-  joint2:
-    # backlash: a 0.08 mm dead band at the tip. Enough for a visible steady
-    # error under joint control, small enough that 5 N under joint control
-    # stays at the paper's ~0.6 mm (0.60 link + 0.04 half dead band + 0.03 gear)
-    backlash_deg: 0.006
-    # endpoint control reads only the paper's coarse 512-count encoder
-    encoder: {counts_per_rev: 512}
 guidance:
   start_at_tip: true
   manipulator: {mode: mirror, mirror_position_m: [0.3, 0.75, 1.5], tau_s: 0.01}

@@ -193,7 +193,7 @@ TEST(ArmPlant, BacklashProducesItsDeadBand) {
   const double force = 2.0;  // N: 1.5 N m at the joint, above the 0.5 N m link friction
   auto twist = [&](double f) {
     plant.SetTipForce(Eigen::Vector2d(0.0, f), ForceFrame::kTool);
-    HoldJoints(plant, hold, 1.5);
+    HoldJoints(plant, hold, 5.0);  // the 0.02-damped link rings ~1.3 s per e-fold
     const ArmState s = plant.State();
     return std::make_pair(s.q_rad[1] - (s.motor_angle_rad[1] + p.geometry.joint2_zero_offset_rad), s.encoder2_counts);
   };
@@ -203,7 +203,8 @@ TEST(ArmPlant, BacklashProducesItsDeadBand) {
   std::printf("backlash: link-minus-motor %.4e / %.4e rad, span %.4e rad (dead band %.4e + gear %.2e)\n", plus, minus,
               plus - minus, p.joint2.backlash_rad, gear);
   EXPECT_NEAR(plus - minus, p.joint2.backlash_rad + gear, 0.03 * p.joint2.backlash_rad);
-  EXPECT_NEAR(plus, 0.5 * p.joint2.backlash_rad, 0.05 * p.joint2.backlash_rad);
+  // one side: half the dead band plus the gear's own compliance under the load
+  EXPECT_NEAR(plus, 0.5 * (p.joint2.backlash_rad + gear), 0.05 * p.joint2.backlash_rad);
   // the motor-side encoder never sees it
   EXPECT_EQ(counts_plus, counts_minus);
   // without backlash only the gear compliance remains
@@ -211,7 +212,7 @@ TEST(ArmPlant, BacklashProducesItsDeadBand) {
   nb.joint2.backlash_rad = 0.0;
   ArmPlant stiff(nb);
   stiff.SetTipForce(Eigen::Vector2d(0.0, force), ForceFrame::kTool);
-  HoldJoints(stiff, hold, 1.5);
+  HoldJoints(stiff, hold, 5.0);
   const ArmState s = stiff.State();
   EXPECT_NEAR(s.q_rad[1] - s.motor_angle_rad[1], 0.5 * gear, 0.1 * gear);
 }
@@ -240,7 +241,9 @@ TEST(ArmPlant, BacklashLeavesASteadyStateErrorAfterAnImpulseUnderJointControl) {
     const double later = (plant.State().X_WT.translation() - s0.X_WT.translation()).head<2>().dot(y_T);
     EXPECT_NEAR(later, along, 0.005e-3);
   }
-  EXPECT_GT(largest, 0.15e-3);  // tenths of a millimetre
+  // visibly off centre: at least half of the half dead band at the tip
+  // (0.039 mm for the paper arm's 0.006 deg; measured up to 0.032 mm)
+  EXPECT_GT(largest, 0.25 * p.joint2.backlash_rad * p.geometry.true_link2_m());
 }
 
 TEST(ArmPlant, TipForceInToolOrWorldFrameAndAsATimeFunction) {
@@ -278,7 +281,7 @@ TEST(ArmPlant, ConstantLoadUnderJointControlAddsBacklashAndGearToTheLinkDeflecti
   const ArmState s0 = plant.State();
   const Eigen::Vector2d y_T = s0.X_WT.linear().block<2, 1>(0, 1);
   plant.SetTipForce(Eigen::Vector2d(0.0, 5.0), ForceFrame::kTool);
-  HoldJoints(plant, s0.motor_angle_rad, 3.0);
+  HoldJoints(plant, s0.motor_angle_rad, 8.0);  // the 0.02-damped link rings ~1.3 s per e-fold
   const ArmState s = plant.State();
   const double dev = (s.X_WT.translation() - s0.X_WT.translation()).head<2>().dot(y_T);
   const double l2 = p.geometry.true_link2_m();
