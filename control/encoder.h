@@ -7,6 +7,7 @@
 // pi / counts_per_rev).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -42,12 +43,49 @@ class Encoder {
     return static_cast<std::int64_t>(std::floor((angle_rad + params_.zero_offset_rad) / rad_per_count_));
   }
   double Angle(std::int64_t count) const { return (static_cast<double>(count) + 0.5) * rad_per_count_; }
+  // The reading at the lower edge of a count's interval.
+  double LowerEdge(std::int64_t count) const { return static_cast<double>(count) * rad_per_count_; }
   double rad_per_count() const { return rad_per_count_; }
   int counts_per_rev() const { return params_.counts_per_rev; }
 
  private:
   Params params_;
   double rad_per_count_;
+};
+
+// A coarse encoder read between its edges. The angle is known exactly at the
+// moment the count changes (the shaft is on the edge between the two counts);
+// between edges it is dead-reckoned with the joint speed (the speed reference
+// where there is no tachometer) and kept inside the current count's interval.
+// The error is then a fraction of a count instead of up to half a count (the
+// paper's 512 counts: 0.35 deg, 4.6 mm at the tip of the 0.75 m link).
+class EncoderInterpolator {
+ public:
+  explicit EncoderInterpolator(const Encoder& encoder) : encoder_(encoder) {}
+
+  // Starts at the centre of `count` (nothing better is known yet).
+  void Reset(std::int64_t count) {
+    count_ = count;
+    angle_rad_ = encoder_.Angle(count);
+  }
+  // speed_rad_s: the joint speed over the last dt_s.
+  double Update(std::int64_t count, double speed_rad_s, double dt_s) {
+    if (count != count_) {
+      // crossed into `count` (after a skip: from the side it came from)
+      angle_rad_ = count > count_ ? encoder_.LowerEdge(count) : encoder_.LowerEdge(count + 1);
+      count_ = count;
+    } else {
+      angle_rad_ += speed_rad_s * dt_s;
+    }
+    angle_rad_ = std::clamp(angle_rad_, encoder_.LowerEdge(count_), encoder_.LowerEdge(count_ + 1));
+    return angle_rad_;
+  }
+  double angle_rad() const { return angle_rad_; }
+
+ private:
+  Encoder encoder_;
+  std::int64_t count_ = 0;
+  double angle_rad_ = 0.0;
 };
 
 }  // namespace beamguide::control

@@ -95,6 +95,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
   control::Supervisor supervisor(s.supervisor);
   control::Theta1Estimator theta1(s.follower.geometry);
   const control::Encoder encoder2(s.arm.joint2.encoder);
+  control::EncoderInterpolator theta2_reader(encoder2);
   const control::Encoder encoder1(s.arm.joint1.encoder);
   if (!endpoint_mode && !initial.encoder1_enabled) {
     throw ConfigError(s.source + ": controller.mode joint needs arm.joint1.encoder_enabled: true");
@@ -107,6 +108,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
   std::int64_t last_frame = -1;
   // theta1 starts from the inverse kinematics of the programmed start (the beam is on the sensor)
   theta1.Anchor(program.start_W(), Eigen::Vector2d::Zero(), encoder2.Angle(initial.encoder2_counts));
+  theta2_reader.Reset(initial.encoder2_counts);
 
   std::size_t next_impulse = 0;
   std::vector<const Disturbance*> impulses;
@@ -137,7 +139,11 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
                                            : Eigen::Vector2d::Zero();
     const ArmState state = plant.State();
     const guidance::BeamCommand cmd = program.Sample(t);
-    const double theta2_meas = encoder2.Angle(state.encoder2_counts);
+    // theta2: the coarse count's centre, or read between its edges with the
+    // speed sent over the last tick (control::EncoderInterpolator)
+    const double theta2_meas = s.theta2_interpolation
+                                   ? theta2_reader.Update(state.encoder2_counts, qd_sent[1], s.control_period_s)
+                                   : encoder2.Angle(state.encoder2_counts);
 
     // decide
     Eigen::Vector2d qd = Eigen::Vector2d::Zero();

@@ -109,10 +109,12 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& where) {
   if (s.sensor_type != "camera") s.detector_name = s.sensor_type;
 
   const YAML::Node controller = root["controller"];
-  CheckKeys(controller, where + ": controller", {"mode", "joint_task", "follower", "joint", "supervisor"});
+  CheckKeys(controller, where + ": controller",
+            {"mode", "joint_task", "theta2_interpolation", "follower", "joint", "supervisor"});
   if (controller) {
     Read(controller, "mode", where + ": controller", s.controller_mode);
     Read(controller, "joint_task", where + ": controller", s.joint_task);
+    Read(controller, "theta2_interpolation", where + ": controller", s.theta2_interpolation);
   }
   if (s.controller_mode != "endpoint" && s.controller_mode != "joint") {
     throw ConfigError(where + ": controller.mode must be endpoint or joint (got '" + s.controller_mode + "')");
@@ -209,6 +211,7 @@ YAML::Node Scenario::Resolved() const {
   if (detector_params) out["detector"]["params"] = detector_params;
   out["controller"]["mode"] = controller_mode;
   out["controller"]["joint_task"] = joint_task;
+  out["controller"]["theta2_interpolation"] = theta2_interpolation;
   out["controller"]["follower"] = SaveParams(follower);
   out["controller"]["joint"] = SaveParams(joint);
   out["controller"]["supervisor"] = SaveParams(supervisor);

@@ -17,6 +17,8 @@
 //   controller:
 //     mode: endpoint                # endpoint (Eq. 1 + supervisor) | joint (Eq. 2, encoders)
 //     joint_task: path              # joint mode: path (follow the program) | hold (servo the start angles)
+//     theta2_interpolation: true    # endpoint mode: read the coarse encoder between its edges
+//                                   # (control::EncoderInterpolator) for Eq. (2) and the theta1 anchor
 //     follower: {...}  joint: {...}  supervisor: {...}   (control/ Params)
 //   disturbances:
 //     - {type: impulse, time_s: 0.5, impulse_n_s: [0, 0.05], frame: tool}
@@ -110,6 +112,7 @@ struct Scenario {
 
   std::string controller_mode = "endpoint";
   std::string joint_task = "path";
+  bool theta2_interpolation = true;
   control::EndpointFollower::Params follower;
   control::JointFeedbackController::Params joint;
   control::Supervisor::Params supervisor;

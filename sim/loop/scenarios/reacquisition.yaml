@@ -15,7 +15,9 @@ guidance:
       - {start_s: 0.8, end_s: 2.6}
 controller:
   follower: {feedforward_gain: 1.0}
-  # the fallback stops within 3 mm of the target: the 512-count theta2 moves
-  # the computed tip by 4.6 mm a count, closer than that the command would chatter
-  joint: {max_tool_speed_m_s: 0.1, max_tool_accel_m_s2: 0.5, arrive_tolerance_m: 0.003}
+  # The 512-count theta2 moves the computed tip by 4.6 mm a count. Read at
+  # the count centre, Eq. (2) chatters closer than ~3 mm (500 speed
+  # reversals at a 0.5 mm tolerance); read between the edges
+  # (controller.theta2_interpolation, on by default) it stops within 0.3 mm.
+  joint: {max_tool_speed_m_s: 0.1, max_tool_accel_m_s2: 0.5, arrive_tolerance_m: 0.0002}
 metrics: {event_time_s: 2.6, steady_window_s: [3.5, 4.0]}

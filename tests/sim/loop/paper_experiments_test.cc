@@ -3,10 +3,12 @@
 // against what it measures, stated beside the target).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "control/kinematics.h"
+#include "control/supervisor.h"
 #include "sim/loop/closed_loop.h"
 #include "sim/loop/paper.h"
 #include "sim/loop/run_metrics.h"
@@ -94,6 +96,41 @@ TEST(PaperExperiments, ToleranceErrorsHurtJointControlOnly) {
   const RunMetrics jm = ComputeMetrics(joint, RunScenario(joint));
   EXPECT_NEAR(jm.final_error_mm, predicted_mm, 0.05 * predicted_mm);
   EXPECT_LT(RunPaperScenario("tolerance_endpoint").final_error_mm, 0.1);
+}
+
+// While the beam is lost, Eq. (2) runs on the coarse 512-count theta2 (4.6 mm
+// at the tip a count). Read between the encoder's edges it arrives within
+// 0.5 mm of the announced target without chattering (measured 0-0.3 mm, no
+// speed reversal); read at the count centre with the same 0.2 mm tolerance it
+// chatters (hundreds of reversals) and stays millimetres away.
+TEST(PaperExperiments, CoarseEncoderFallbackArrivesWithoutChatter) {
+  struct Arrival {
+    double worst_mm = 0.0;
+    int reversals = 0;
+  };
+  auto run = [](bool interpolate) {
+    const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/reacquisition.yaml",
+                                    {std::string("controller.theta2_interpolation=") + (interpolate ? "true" : "false")});
+    const RunResult r = RunScenario(s);
+    Arrival a;
+    double previous = 0.0;
+    constexpr int kLost = static_cast<int>(control::SupervisorMode::kLost);
+    for (const auto& row : r.samples) {
+      if (row.mode != kLost) continue;
+      if (row.t_s > 2.3) {  // the interruption ends at 2.6 s; the move ends ~2.0 s
+        a.worst_mm = std::max(a.worst_mm, 1e3 * std::hypot(row.tip_x_m - row.target_x_m, row.tip_y_m - row.target_y_m));
+      }
+      if (previous * row.qd2_ref_rad_s < 0.0 && std::fabs(row.qd2_ref_rad_s - previous) > 0.01) ++a.reversals;
+      previous = row.qd2_ref_rad_s;
+    }
+    return a;
+  };
+  const Arrival fine = run(true);
+  const Arrival coarse = run(false);
+  EXPECT_LT(fine.worst_mm, 0.5);
+  EXPECT_LT(fine.reversals, 3);
+  EXPECT_GT(coarse.reversals, 50);
+  EXPECT_GT(coarse.worst_mm, 1.0);
 }
 
 // The smooth move of the tolerance run (0.5 m/s^2 ramps): the model-inverse
