@@ -122,7 +122,8 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
 
   const std::int64_t ticks = static_cast<std::int64_t>(std::llround(s.duration_s / s.control_period_s));
   bool beam_was_on = true;
-  Eigen::Vector2d qd_sent = Eigen::Vector2d::Zero();
+  Eigen::Vector2d qd_sent = Eigen::Vector2d::Zero();    // to the drives
+  Eigen::Vector2d qd_motion = Eigen::Vector2d::Zero();  // the same without the dither
   result.samples.reserve(static_cast<std::size_t>(ticks / s.log_decimate + 1));
   const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 20);
 
@@ -146,17 +147,17 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
                                    : encoder2.Angle(state.encoder2_counts);
 
     // decide
-    Eigen::Vector2d qd = Eigen::Vector2d::Zero();
-    double dither2 = 0.0;
+    Eigen::Vector2d qd = Eigen::Vector2d::Zero();  // the active law's motion command
+    Eigen::Vector2d dither = Eigen::Vector2d::Zero();  // the follower's stiction dither, added after the blend
     if (endpoint_mode) {
       supervisor.Update(t, valid);
       if (valid && fresh) theta1.Anchor(manipulator.landing_W(), offset_T, theta2_meas);
       const control::ActiveLaw law = supervisor.law();
       if (law != previous_law) {
-        // bumpless: the new law continues from what was sent
+        // bumpless: the new law continues from the motion that was sent
         follower.Reset();
-        follower.SetPreviousOutput(qd_sent);
-        joint.SetPreviousOutput(qd_sent);
+        follower.SetPreviousOutput(qd_motion);
+        joint.SetPreviousOutput(qd_motion);
         previous_law = law;
       }
       if (law == control::ActiveLaw::kEndpoint) {
@@ -166,18 +167,19 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
         in.encoder2_count = state.encoder2_counts;
         in.beam_velocity_T_m_s = control::WorldToTool(theta1.theta1_rad() + theta2_meas, cmd.v_W);
         const control::EndpointFollower::Output out = follower.Step(in);
-        qd = out.qd_ref_rad_s;
-        dither2 = out.dither_rad_s[1];
+        dither = out.dither_rad_s;
+        qd = out.qd_ref_rad_s - dither;
       } else if (law == control::ActiveLaw::kFallback) {
         qd = joint.MoveTo(cmd.target_W, {theta1.theta1_rad(), theta2_meas}).qd_ref_rad_s;  // Eq. (2)
       }
-      qd_sent = supervisor.Blend(t, qd);
-      theta1.Propagate(qd_sent[0], s.control_period_s);
+      qd_motion = supervisor.Blend(t, qd);
+      qd_sent = qd_motion + dither;
+      theta1.Propagate(qd_motion[0], s.control_period_s);
     } else {
       const Eigen::Vector2d q_meas = joint_angles(state);
       qd = s.joint_task == "hold" ? joint.Hold(q_hold, q_meas).qd_ref_rad_s
                                   : joint.Track(cmd.p_W, cmd.v_W, q_meas).qd_ref_rad_s;
-      qd_sent = qd;
+      qd_sent = qd_motion = qd;
     }
     if (cmd.beam_on != beam_was_on) {
       result.events.push_back({t, cmd.beam_on ? "beam_on" : "beam_off", cmd.interrupted ? "interruption" : "program"});
@@ -205,7 +207,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
       row.q2_rad = state.q_rad[1];
       row.qd1_ref_rad_s = qd_sent[0];
       row.qd2_ref_rad_s = qd_sent[1];
-      row.qd2_dither_rad_s = dither2;
+      row.qd2_dither_rad_s = dither[1];
       row.encoder2 = state.encoder2_counts;
       row.theta1_est_rad = theta1.theta1_rad();
       const Eigen::Vector2d landing = manipulator.landing_W();
