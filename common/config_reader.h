@@ -107,7 +107,11 @@ void LoadParams(const YAML::Node& node, const std::string& where, P& params) {
     params.VisitFields(loader);
     loader.Finish();
   }
-  params.Validate();
+  try {
+    params.Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(where + ": " + e.what());  // name the file and the block
+  }
 }
 
 template <class P>

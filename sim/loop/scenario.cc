@@ -129,6 +129,18 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& where) {
   s.follower.encoder2.counts_per_rev = s.arm.joint2.encoder.counts_per_rev;
   s.joint.geometry = nominal;
   if (controller) {
+    // what the plant and the scenario fix cannot be set again in the controller
+    const std::pair<const char*, const char*> derived[] = {
+        {"follower.encoder2", "the arm's joint-2 encoder: set arm.joint2.encoder"},
+        {"follower.period_s", "the control period: set control_period_s"},
+        {"joint.period_s", "the control period: set control_period_s"}};
+    for (const auto& [key, why] : derived) {
+      const std::string k(key);
+      const std::string block = k.substr(0, k.find('.')), field = k.substr(k.find('.') + 1);
+      if (controller[block] && controller[block].IsMap() && controller[block][field]) {
+        throw ConfigError(where + ": controller." + k + " is " + why);
+      }
+    }
     LoadParams(controller["follower"], where + ": controller.follower", s.follower);
     LoadParams(controller["joint"], where + ": controller.joint", s.joint);
     LoadParams(controller["supervisor"], where + ": controller.supervisor", s.supervisor);
@@ -212,8 +224,14 @@ YAML::Node Scenario::Resolved() const {
   out["controller"]["mode"] = controller_mode;
   out["controller"]["joint_task"] = joint_task;
   out["controller"]["theta2_interpolation"] = theta2_interpolation;
-  out["controller"]["follower"] = SaveParams(follower);
-  out["controller"]["joint"] = SaveParams(joint);
+  // without what the arm and control_period_s fix (re-reading refuses them)
+  YAML::Node follower_node = SaveParams(follower);
+  follower_node.remove("encoder2");
+  follower_node.remove("period_s");
+  YAML::Node joint_node = SaveParams(joint);
+  joint_node.remove("period_s");
+  out["controller"]["follower"] = follower_node;
+  out["controller"]["joint"] = joint_node;
   out["controller"]["supervisor"] = SaveParams(supervisor);
   YAML::Node dist(YAML::NodeType::Sequence);
   for (const auto& d : disturbances) dist.push_back(SaveParams(d));

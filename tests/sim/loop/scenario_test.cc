@@ -61,7 +61,13 @@ TEST(Scenario, UnknownKeysAreErrorsNamingKeyAndFile) {
 
 TEST(Scenario, BadValuesAndFilesAreClearErrors) {
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"duration_s=-1"}, {"duration_s"});
-  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.kp_y_per_s=.nan"}, {"kp_y_per_s"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.kp_y_per_s=.nan"},
+                    {"kp_y_per_s", "impulse_endpoint.yaml"});
+  // what the arm and the control period fix cannot be set a second time in the controller
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.encoder2.counts_per_rev=4096"},
+                    {"follower.encoder2", "arm.joint2.encoder"});
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.joint.period_s=0.001"},
+                    {"joint.period_s", "control_period_s"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"arm.preset=koren2000"}, {"koren2000"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.mode=magic"}, {"controller.mode"});
   ExpectConfigError(WriteTemp("d.yaml", "name: [unclosed\n"), {}, {"d.yaml", "malformed"});
