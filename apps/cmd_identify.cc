@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "common/atomic_file.h"
 #include "sim/loop/identify.h"
 #include "sim/loop/run_folder.h"
 #include "sim/loop/scenario.h"
@@ -28,11 +29,11 @@ struct IdentifyOptions {
 
 int Identify(IdentifyOptions o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  PrepareOutputFolder(o.out, "output folder");  // before the measurement, not after
   o.p.axis = o.axis == "x" ? 0 : 1;
   std::fprintf(stderr, "%s: %d stepped sines on tool axis %s ...\n", scenario.name.c_str(), o.p.points,
                o.axis.c_str());
   const sim::FrequencyResponse r = sim::MeasureFrequencyResponse(scenario, o.p);
-  std::filesystem::create_directories(o.out);
   sim::WriteFrequencyResponse(o.out, scenario, r);
   if (!o.no_plots) sim::RunPlotScript("plot_frf.py", o.out);
   const sim::LoopMargins& m = r.margins;

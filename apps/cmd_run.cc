@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "data/csv.h"
@@ -67,6 +68,7 @@ void PrintMetric(const char* name, double value, const char* unit) {
 
 int Run(const RunOptions& o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  PrepareOutputFolder(o.out, "run folder");  // before the simulation, not after
   // a progress line on a terminal; in a log only the start and the end
   const bool tty = isatty(fileno(stderr));
   auto progress = [&](double f) {

@@ -1,6 +1,7 @@
 #include "common/atomic_file.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "common/errors.h"
@@ -20,6 +21,18 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     std::remove(tmp.c_str());
     throw InputError("cannot rename " + tmp + " to " + path);
   }
+}
+
+void PrepareOutputFolder(const std::string& dir, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError("cannot create " + what + " " + dir + ": " + ec.message());
+  const std::string probe = dir + "/.beamguide_write_test";
+  {
+    std::ofstream out(probe, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError("cannot write into " + what + " " + dir);
+  }
+  std::remove(probe.c_str());
 }
 
 }  // namespace beamguide
