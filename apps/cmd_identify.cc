@@ -45,6 +45,10 @@ int Identify(IdentifyOptions o) {
   if (std::isfinite(m.gain_margin_db))
     std::printf("  gain margin                %8.1f dB at %.3f Hz\n", m.gain_margin_db, m.phase_crossover_hz);
   std::printf("  peak sensitivity |S|       %8.2f at %.3f Hz\n", m.peak_sensitivity, m.peak_sensitivity_hz);
+  if (m.loop_gain_at_top > 1.0) {
+    std::printf("  warning: |L| = %.2f at %.3g Hz, the top of the sweep: the crossover lies above it; raise --max-hz\n",
+                m.loop_gain_at_top, r.points.back().frequency_hz);
+  }
   std::printf("folder: %s\n", o.out.c_str());
   return 0;
 }

@@ -125,8 +125,11 @@ LoopMargins ComputeMargins(const std::vector<FrequencyResponsePoint>& pts) {
       const double f = std::exp(std::log(a.frequency_hz) + u * std::log(b.frequency_hz / a.frequency_hz));
       const std::complex<double> l = a.loop + u * (b.loop - a.loop);
       const double margin = 180.0 + std::arg(l) * 180.0 / M_PI;
-      if (m.crossover_hz < 0.0) m.crossover_hz = f;
-      m.phase_margin_deg = std::min(m.phase_margin_deg, margin);
+      ++m.crossovers;
+      if (margin < m.phase_margin_deg) {
+        m.phase_margin_deg = margin;
+        m.crossover_hz = f;
+      }
     }
     // arg L = -180 deg: L crosses the negative real axis
     if (a.loop.imag() * b.loop.imag() < 0.0) {
@@ -142,6 +145,7 @@ LoopMargins ComputeMargins(const std::vector<FrequencyResponsePoint>& pts) {
       }
     }
   }
+  if (!pts.empty()) m.loop_gain_at_top = std::abs(pts.back().loop);
   return m;
 }
 
@@ -198,6 +202,8 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
   j["resonance_gain"] = m.resonance_gain;
   j["crossover_hz"] = Finite(m.crossover_hz);
   j["phase_margin_deg"] = Finite(m.phase_margin_deg);
+  j["crossovers"] = m.crossovers;
+  j["loop_gain_at_top"] = m.loop_gain_at_top;
   j["phase_crossover_hz"] = Finite(m.phase_crossover_hz);
   j["gain_margin_db"] = Finite(m.gain_margin_db);
   j["peak_sensitivity"] = m.peak_sensitivity;

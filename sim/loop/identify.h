@@ -55,10 +55,12 @@ struct FrequencyResponsePoint {
 struct LoopMargins {
   double resonance_hz = 0.0;        // peak of |H| above 1 Hz
   double resonance_gain = 0.0;      // |H| there
-  double crossover_hz = -1.0;       // first |L| = 1 (< 0: none)
-  double phase_margin_deg = 0.0;    // at the lowest-margin crossover
-  double phase_crossover_hz = -1.0; // first arg L = -180 deg (< 0: none in range)
+  double crossover_hz = -1.0;       // the |L| = 1 crossing with the smallest phase margin (< 0: none)
+  double phase_margin_deg = 0.0;    // there (+inf if none)
+  int crossovers = 0;               // how many |L| = 1 crossings the sweep saw
+  double phase_crossover_hz = -1.0; // the arg L = -180 deg crossing with the smallest gain margin (< 0: none)
   double gain_margin_db = 0.0;      // there (+inf if none)
+  double loop_gain_at_top = 0.0;    // |L| at the highest frequency: > 1 means the sweep ended too low
   double peak_sensitivity = 0.0;    // max |S|
   double peak_sensitivity_hz = 0.0;
 };

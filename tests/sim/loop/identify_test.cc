@@ -34,6 +34,13 @@ TEST(LoopMargins, MatchTheClosedFormOfAFirstOrderLoop) {
   EXPECT_NEAR(m.crossover_hz, wc / (2 * M_PI), 0.01 * wc / (2 * M_PI));
   EXPECT_NEAR(m.phase_margin_deg, 90.0 - std::atan(wc * tau) * 180.0 / M_PI, 0.5);
   EXPECT_TRUE(std::isinf(m.gain_margin_db));
+  EXPECT_EQ(m.crossovers, 1);
+  EXPECT_LT(m.loop_gain_at_top, 1.0);
+  // a sweep that stops below the crossover says so instead of reporting none
+  const std::vector<FrequencyResponsePoint> low(pts.begin(), pts.begin() + 100);  // up to ~0.6 Hz
+  const LoopMargins cut = ComputeMargins(low);
+  EXPECT_EQ(cut.crossovers, 0);
+  EXPECT_GT(cut.loop_gain_at_top, 1.0);
   // adding a delay brings arg L through -180 deg: a finite gain margin
   for (auto& p : pts) p.loop *= std::polar(1.0, -2 * M_PI * p.frequency_hz * 0.02);
   EXPECT_TRUE(std::isfinite(ComputeMargins(pts).gain_margin_db));
