@@ -65,7 +65,12 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   out.v_T_m_s = kp.cwiseProduct(e) + integral_term + v_ff;
 
   // deflection estimate d_hat = -BP(e) (see the header)
-  if (in.offset_valid) deflection_ = {-bandpass_x_.Step(e.x()), -bandpass_y_.Step(e.y())};
+  // (no measurement: no deflection feedback either, rather than a stale one)
+  if (in.offset_valid) {
+    deflection_ = {-bandpass_x_.Step(e.x()), -bandpass_y_.Step(e.y())};
+  } else {
+    deflection_.setZero();
+  }
   out.deflection_T_m = deflection_;
   out.v_T_m_s += Eigen::Vector2d(p.damping_gain_x_per_s, p.damping_gain_y_per_s).cwiseProduct(deflection_);
 

@@ -271,6 +271,28 @@ TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
   EXPECT_NEAR(std::abs(num / den), 2 * 0.22 / (1 + ratio * ratio), 0.01);
 }
 
+// A missed frame feeds back neither the error nor a stale deflection estimate.
+TEST(EndpointFollower, AMissedFrameFeedsBackNothing) {
+  EndpointFollower::Params p;
+  p.kp_y_per_s = 15.0;
+  p.damping_gain_y_per_s = 10.5;
+  p.mode_hz = 3.5;
+  EndpointFollower follower(p);
+  for (int k = 0; k < 200; ++k) {
+    EndpointFollower::Input in;
+    in.encoder2_count = 128;
+    in.offset_T_m = {0.0, 1e-4 * std::sin(2 * M_PI * 3.5 * k * kDt)};
+    follower.Step(in);
+  }
+  EndpointFollower::Input miss;
+  miss.encoder2_count = 128;
+  miss.offset_valid = false;
+  miss.offset_T_m = {0.0, 5e-4};  // ignored
+  const auto out = follower.Step(miss);
+  EXPECT_EQ(out.v_T_m_s.y(), 0.0);
+  EXPECT_EQ(out.deflection_T_m.y(), 0.0);
+}
+
 TEST(EndpointFollower, BadParametersNameTheField) {
   auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
     try {
