@@ -7,11 +7,13 @@ namespace beamguide::sim {
 
 double SettleTime(const std::vector<double>& t, const std::vector<double>& e, double from_s, double band) {
   if (t.empty() || std::fabs(e.back()) > band) return std::numeric_limits<double>::quiet_NaN();
-  double last_outside = from_s;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] >= from_s && std::fabs(e[i]) > band) last_outside = t[i];
+  // the first sample after the last one outside the band (the error is inside
+  // from then on; e.back() is inside, so that sample exists)
+  double settled = from_s;
+  for (size_t i = 0; i + 1 < t.size(); ++i) {
+    if (t[i] >= from_s && std::fabs(e[i]) > band) settled = t[i + 1];
   }
-  return last_outside - from_s;
+  return settled - from_s;
 }
 
 namespace {
