@@ -40,6 +40,8 @@ int Identify(IdentifyOptions o) {
   std::printf("%s, tool axis %s (amplitude %.4g m/s, bias %.4g m/s, delay %.2f ms)\n", scenario.name.c_str(),
               o.axis.c_str(), o.p.amplitude_m_s, o.p.bias_speed_m_s, 1e3 * r.delay_s);
   std::printf("  arm resonance (peak |H|)   %8.3f Hz  (|H| = %.2f)\n", m.resonance_hz, m.resonance_gain);
+  std::printf("  2nd-order fit              %8.3f Hz  damping %.3f  (RMS residual %.3f)\n", r.fit.frequency_hz,
+              r.fit.damping_ratio, r.fit.rms_residual);
   if (m.crossover_hz > 0) std::printf("  gain crossover             %8.3f Hz\n", m.crossover_hz);
   if (std::isfinite(m.phase_margin_deg)) std::printf("  phase margin               %8.1f deg\n", m.phase_margin_deg);
   if (std::isfinite(m.gain_margin_db))

@@ -149,6 +149,44 @@ LoopMargins ComputeMargins(const std::vector<FrequencyResponsePoint>& pts) {
   return m;
 }
 
+ResonanceFit FitResonance(const std::vector<FrequencyResponsePoint>& pts, double resonance_hz) {
+  ResonanceFit best;
+  if (resonance_hz <= 0.0) return best;
+  std::vector<const FrequencyResponsePoint*> used;
+  for (const auto& p : pts) {
+    if (p.frequency_hz <= 3.0 * resonance_hz) used.push_back(&p);
+  }
+  const auto cost = [&](double f0, double z) {
+    const double w = 2 * M_PI * f0;
+    double sum = 0.0;
+    for (const auto* p : used) {
+      const std::complex<double> s(0.0, 2 * M_PI * p->frequency_hz);
+      sum += std::norm(p->h - w * w / (s * s + 2.0 * z * w * s + w * w));
+    }
+    return sum;
+  };
+  // a grid around the peak, then two finer grids around the best point
+  double f0 = resonance_hz, z = 0.5, span_f = 0.5 * resonance_hz, span_z = 0.49;
+  double best_cost = cost(f0, z);
+  for (int level = 0; level < 3; ++level) {
+    const double cf = f0, cz = z;
+    for (int i = -40; i <= 40; ++i) {
+      for (int k = -40; k <= 40; ++k) {
+        const double fi = cf + span_f * i / 40.0, zk = cz + span_z * k / 40.0;
+        if (fi <= 0.0 || zk <= 0.0) continue;
+        const double c = cost(fi, zk);
+        if (c < best_cost) best_cost = c, f0 = fi, z = zk;
+      }
+    }
+    span_f /= 20.0;
+    span_z /= 20.0;
+  }
+  best.frequency_hz = f0;
+  best.damping_ratio = z;
+  best.rms_residual = used.empty() ? 0.0 : std::sqrt(best_cost / static_cast<double>(used.size()));
+  return best;
+}
+
 FrequencyResponse MeasureFrequencyResponse(const Scenario& s, const FrequencyResponseParams& params) {
   params.Validate();
   if (params.max_frequency_hz >= 0.25 / s.control_period_s) {
@@ -171,6 +209,7 @@ FrequencyResponse MeasureFrequencyResponse(const Scenario& s, const FrequencyRes
     r.points.push_back(pt);
   }
   r.margins = ComputeMargins(r.points);
+  r.fit = FitResonance(r.points, r.margins.resonance_hz);
   return r;
 }
 
@@ -200,6 +239,9 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
                    {"bandpass_q", s.follower.bandpass_q}};
   j["resonance_hz"] = m.resonance_hz;
   j["resonance_gain"] = m.resonance_gain;
+  j["fit"] = {{"frequency_hz", r.fit.frequency_hz},
+              {"damping_ratio", r.fit.damping_ratio},
+              {"rms_residual", r.fit.rms_residual}};
   j["crossover_hz"] = Finite(m.crossover_hz);
   j["phase_margin_deg"] = Finite(m.phase_margin_deg);
   j["crossovers"] = m.crossovers;

@@ -65,11 +65,21 @@ struct LoopMargins {
   double peak_sensitivity_hz = 0.0;
 };
 
+// H fitted by a second-order resonance w^2 / (s^2 + 2 z w s + w^2) (least
+// squares on the complex points up to three times the resonance).
+struct ResonanceFit {
+  double frequency_hz = 0.0;
+  double damping_ratio = 0.0;
+  double rms_residual = 0.0;  // of H, dimensionless
+};
+ResonanceFit FitResonance(const std::vector<FrequencyResponsePoint>& points, double resonance_hz);
+
 struct FrequencyResponse {
   FrequencyResponseParams params;
   double delay_s = 0.0;
   std::vector<FrequencyResponsePoint> points;
   LoopMargins margins;
+  ResonanceFit fit;
 };
 
 // Measures the arm's response and closes the loop with scenario.follower.

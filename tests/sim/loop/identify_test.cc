@@ -61,6 +61,12 @@ TEST(Identify, TheFlexibleAxisResonatesNearFourHertzWhileSliding) {
   EXPECT_GT(r.margins.resonance_gain, 1.8);
   EXPECT_LT(r.margins.resonance_gain, 3.0);
   EXPECT_LT(std::abs(r.points.back().h), 0.4);  // well past it
+  // a second-order resonance describes it (measured 4.37 Hz, damping 0.222)
+  EXPECT_GT(r.fit.frequency_hz, 3.8);
+  EXPECT_LT(r.fit.frequency_hz, 4.8);
+  EXPECT_GT(r.fit.damping_ratio, 0.15);
+  EXPECT_LT(r.fit.damping_ratio, 0.3);
+  EXPECT_LT(r.fit.rms_residual, 0.25);
   EXPECT_NEAR(r.delay_s, 0.5 * 0.0005 + 0.0003 + 0.0008, 1e-12);  // camera: exposure/2 + readout + a tick
 }
 
