@@ -69,6 +69,8 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["steady_error_mm"] = JsonNum(m.steady_error_mm);
   j["steady_error_norm_mm"] = JsonNum(m.steady_error_norm_mm);
   j["steady_vibration_mm"] = JsonNum(m.steady_vibration_mm);
+  j["lag_constant_x_mm"] = JsonNum(m.lag_constant_x_mm);
+  j["lag_constant_y_mm"] = JsonNum(m.lag_constant_y_mm);
   j["max_error_mm"] = JsonNum(m.max_error_mm);
   j["peak_error_accel_mm"] = JsonNum(m.peak_error_accel_mm);
   j["lag_constant_mm"] = JsonNum(m.lag_constant_mm);

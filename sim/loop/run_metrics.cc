@@ -43,6 +43,10 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
           ? std::hypot(MeanOver(t, ex, p.constant_window_s[0], p.constant_window_s[1]),
                        MeanOver(t, ey, p.constant_window_s[0], p.constant_window_s[1])) * 1e3
           : kNaN;
+  m.lag_constant_x_mm =
+      p.constant_window_s[0] >= 0.0 ? MeanOver(t, ex, p.constant_window_s[0], p.constant_window_s[1]) * 1e3 : kNaN;
+  m.lag_constant_y_mm =
+      p.constant_window_s[0] >= 0.0 ? MeanOver(t, ey, p.constant_window_s[0], p.constant_window_s[1]) * 1e3 : kNaN;
   m.final_error_mm = en.back() * 1e3;
   // losses and re-acquisitions, from the mode switches
   constexpr int kTracking = static_cast<int>(control::SupervisorMode::kTracking);

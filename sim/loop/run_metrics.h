@@ -17,6 +17,8 @@ struct RunMetrics {
   double peak_error_accel_mm = 0.0;  // max |e| in the acceleration window (NaN if none)
   double lag_constant_mm = 0.0;         // |mean e| in the constant-speed window: the tracking lag (NaN if none)
   double rms_error_constant_mm = 0.0;   // RMS of |e| there: lag and vibration together (NaN if none)
+  double lag_constant_x_mm = 0.0;       // mean e_x there (along link 2; NaN if none)
+  double lag_constant_y_mm = 0.0;       // mean e_y there (across it)
   double final_error_mm = 0.0;       // |e| at the end
   int losses = 0;                    // tracking -> lost transitions
   bool reacquired = false;           // back to tracking after the last loss
