@@ -33,8 +33,10 @@
 // Dither: with the beam still, the drive's Coulomb friction sticks and the
 // linear design does not apply. An optional zero-mean sine (dither1/2_rad_s at
 // dither_hz, well above the modes) is added to each joint's speed reference
-// after the limits and keeps the motor sliding; its amplitude should stay
-// inside the transmission's backlash so that the link does not see it.
+// after the limits and keeps the motor sliding. Its motor excursion,
+// amplitude / (2 pi dither_hz), is best about the transmission's backlash
+// width: smaller breaks stiction but leaves the link free in the dead band,
+// and at 125 Hz the link does not follow it (0.2-0.6 um at the tip).
 //
 // Near theta2 = 0 / pi the inverse is replaced by damped least squares
 // (control/damped_inverse.h) and `near_singular` is set. The integrator stops

@@ -17,8 +17,9 @@ guidance:
       - {type: dwell, duration_s: 0.3}
       - {type: velocity_step, direction_deg: 90, speed_m_per_s: 0.1, accel_m_per_s2: 0, duration_s: 2.2}
 controller:
-  # The joint acceleration limit of 10 rad/s^2 stands for the 1987 drives: it is what makes the error grow while the beam
-  # accelerates (the paper's ~2 mm); with 60 rad/s^2 the peak is 0.84 mm.
+  # The joint acceleration limit of 10 rad/s^2 stands for the 1987 drives: it
+  # is what makes the error grow while the beam accelerates (1.1-1.2 mm; the
+  # paper: ~2 mm); with 60 rad/s^2 the peak is 0.79 mm.
   follower:
     kp_x_per_s: 200
     kp_y_per_s: 18
