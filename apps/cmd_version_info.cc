@@ -6,13 +6,14 @@
 #include <iostream>
 
 #include "apps/command.h"
+#include "common/revision.h"
 
 namespace beamguide::apps {
 namespace {
 
 const CommandRegistrar kInfo("info", "Print the build's version and library versions", [](CLI::App&) {
   return []() {
-    std::cout << "beamguide " << BEAMGUIDE_VERSION << "\n"
+    std::cout << "beamguide " << BuildVersion() << " (revision " << BuildRevision() << ")\n"
               << "OpenCV " << CV_VERSION << "\n"
               << "ViSP " << VISP_VERSION_MAJOR << "." << VISP_VERSION_MINOR << "." << VISP_VERSION_PATCH << "\n"
               << "source " << BEAMGUIDE_SOURCE_DIR << "\n";

@@ -10,6 +10,7 @@
 #include "common/atomic_file.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
+#include "common/revision.h"
 #include "control/encoder.h"
 #include "control/endpoint_follower.h"
 #include "control/kinematics.h"
@@ -226,6 +227,7 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
   }
   const LoopMargins& m = r.margins;
   nlohmann::json j;
+  j["beamguide"] = {{"version", BuildVersion()}, {"revision", BuildRevision()}};
   j["scenario"] = s.name;
   j["axis"] = r.params.axis == 0 ? "x" : "y";
   j["amplitude_m_s"] = r.params.amplitude_m_s;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "common/revision.h"
 #include "control/kinematics.h"
 #include "guidance/path_program.h"
 #include "sim/loop/closed_loop.h"
@@ -144,6 +145,7 @@ std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_
   const bool across_worse = tc.rms_error_constant_mm > ta.rms_error_constant_mm;
   const auto& worse = across_worse ? tc : ta;
   nlohmann::json j;
+  j["beamguide"] = {{"version", BuildVersion()}, {"revision", BuildRevision()}};
   j["impulse"]["joint"] = {{"settle_time_s", Num(ij.settle_time_s)}, {"steady_error_mm", Num(ij.steady_error_mm)}};
   j["impulse"]["endpoint"] = {{"settle_time_s", Num(ie.settle_time_s)}, {"steady_error_mm", Num(ie.steady_error_mm)}};
   j["constant_load"]["joint"] = {{"steady_deviation_mm", Num(lj.steady_error_mm)}};
@@ -211,6 +213,7 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
     << "| section 2: tolerances (links +1 mm, joint-2 zero +0.5 deg) | joint control miss (predicted) | - | "
     << Fmt(n.tolerance_joint.final_error_mm) << " mm (" << Fmt(n.tolerance_predicted_mm) << " mm) |\n"
     << "| | endpoint control final error | within 0.1 mm | " << Fmt(te.final_error_mm, 3) << " mm |\n\n"
+    << "Made by beamguide " << BuildVersion() << " (revision " << BuildRevision() << ").\n\n"
     << "Real-time factor of the image-in-loop runs: " << Fmt(rtf, 1) << " simulated seconds per wall second; "
     << "all runs took " << Fmt(wall_s, 1) << " s of wall time.\n\n"
     << "Settling is measured as the paper did: the time after the event from which the vibration about the "

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/atomic_file.h"
+#include "common/revision.h"
 #include "common/errors.h"
 #include "control/supervisor.h"
 #include "vision/spot_measurement.h"
@@ -60,6 +61,7 @@ nlohmann::json JsonNum(double x) { return std::isfinite(x) ? nlohmann::json(x) :
 
 std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics& m) {
   nlohmann::json j;
+  j["beamguide"] = {{"version", BuildVersion()}, {"revision", BuildRevision()}};
   j["scenario"] = s.name;
   j["controller"] = s.controller_mode;
   j["sensor"] = s.sensor_type;
