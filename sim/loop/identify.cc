@@ -16,6 +16,7 @@
 #include "control/kinematics.h"
 #include "sim/arm/arm_plant.h"
 #include "sim/optics/camera_renderer.h"
+#include "sim/loop/json_number.h"
 
 namespace beamguide::sim {
 namespace {
@@ -77,7 +78,6 @@ std::complex<double> MeasureOneFrequency(const Scenario& s, const FrequencyRespo
   return std::complex<double>(0.0, w) * X / V;
 }
 
-nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -244,12 +244,12 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
   j["fit"] = {{"frequency_hz", r.fit.frequency_hz},
               {"damping_ratio", r.fit.damping_ratio},
               {"rms_residual", r.fit.rms_residual}};
-  j["crossover_hz"] = Finite(m.crossover_hz);
-  j["phase_margin_deg"] = Finite(m.phase_margin_deg);
+  j["crossover_hz"] = JsonNumber(m.crossover_hz);
+  j["phase_margin_deg"] = JsonNumber(m.phase_margin_deg);
   j["crossovers"] = m.crossovers;
   j["loop_gain_at_top"] = m.loop_gain_at_top;
-  j["phase_crossover_hz"] = Finite(m.phase_crossover_hz);
-  j["gain_margin_db"] = Finite(m.gain_margin_db);
+  j["phase_crossover_hz"] = JsonNumber(m.phase_crossover_hz);
+  j["gain_margin_db"] = JsonNumber(m.gain_margin_db);
   j["peak_sensitivity"] = m.peak_sensitivity;
   j["peak_sensitivity_hz"] = m.peak_sensitivity_hz;
   WriteFileAtomic(dir + "/frf.csv", csv.str());

@@ -17,6 +17,7 @@
 #include "control/kinematics.h"
 #include "guidance/path_program.h"
 #include "sim/loop/closed_loop.h"
+#include "sim/loop/json_number.h"
 #include "sim/loop/run_folder.h"
 
 namespace beamguide::sim {
@@ -108,7 +109,6 @@ PaperNumbers Collect(const std::vector<PaperRun>& runs) {
   return n;
 }
 
-nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 std::string Fmt(double x, int digits = 2) {
   if (!std::isfinite(x)) return "n/a";
@@ -146,24 +146,24 @@ std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_
   const auto& worse = across_worse ? tc : ta;
   nlohmann::json j;
   j["beamguide"] = {{"version", BuildVersion()}, {"revision", BuildRevision()}};
-  j["impulse"]["joint"] = {{"settle_time_s", Num(ij.settle_time_s)}, {"steady_error_mm", Num(ij.steady_error_mm)}};
-  j["impulse"]["endpoint"] = {{"settle_time_s", Num(ie.settle_time_s)}, {"steady_error_mm", Num(ie.steady_error_mm)}};
-  j["constant_load"]["joint"] = {{"steady_deviation_mm", Num(lj.steady_error_mm)}};
-  j["constant_load"]["endpoint"] = {{"steady_deviation_mm", Num(le.steady_error_mm)}};
-  j["tracking"]["paper_law"] = {{"peak_error_accel_mm", Num(tp.peak_error_accel_mm)},
-                                {"steady_error_mm", Num(tp.rms_error_constant_mm)},
-                                {"lag_mm", Num(tp.lag_constant_mm)}};
-  j["tracking"]["improved"] = {{"peak_error_accel_mm", Num(std::max(ta.peak_error_accel_mm, tc.peak_error_accel_mm))},
-                               {"steady_error_mm", Num(worse.rms_error_constant_mm)},
-                               {"lag_mm", Num(worse.lag_constant_mm)},
+  j["impulse"]["joint"] = {{"settle_time_s", JsonNumber(ij.settle_time_s)}, {"steady_error_mm", JsonNumber(ij.steady_error_mm)}};
+  j["impulse"]["endpoint"] = {{"settle_time_s", JsonNumber(ie.settle_time_s)}, {"steady_error_mm", JsonNumber(ie.steady_error_mm)}};
+  j["constant_load"]["joint"] = {{"steady_deviation_mm", JsonNumber(lj.steady_error_mm)}};
+  j["constant_load"]["endpoint"] = {{"steady_deviation_mm", JsonNumber(le.steady_error_mm)}};
+  j["tracking"]["paper_law"] = {{"peak_error_accel_mm", JsonNumber(tp.peak_error_accel_mm)},
+                                {"steady_error_mm", JsonNumber(tp.rms_error_constant_mm)},
+                                {"lag_mm", JsonNumber(tp.lag_constant_mm)}};
+  j["tracking"]["improved"] = {{"peak_error_accel_mm", JsonNumber(std::max(ta.peak_error_accel_mm, tc.peak_error_accel_mm))},
+                               {"steady_error_mm", JsonNumber(worse.rms_error_constant_mm)},
+                               {"lag_mm", JsonNumber(worse.lag_constant_mm)},
                                {"worse_direction", across_worse ? "across" : "along"}};
   j["reacquisition"] = {{"reacquired", re.reacquired},
-                        {"lost_at_s", Num(re.lost_at_s >= 0 ? re.lost_at_s : NAN)},
-                        {"reacquired_at_s", Num(re.reacquired_at_s >= 0 ? re.reacquired_at_s : NAN)},
-                        {"final_error_mm", Num(re.final_error_mm)}};
-  j["tolerance"] = {{"joint_miss_mm", Num(n.tolerance_joint.final_error_mm)},
-                    {"joint_predicted_miss_mm", Num(n.tolerance_predicted_mm)},
-                    {"endpoint_final_error_mm", Num(n.tolerance_endpoint.final_error_mm)}};
+                        {"lost_at_s", JsonNumber(re.lost_at_s >= 0 ? re.lost_at_s : NAN)},
+                        {"reacquired_at_s", JsonNumber(re.reacquired_at_s >= 0 ? re.reacquired_at_s : NAN)},
+                        {"final_error_mm", JsonNumber(re.final_error_mm)}};
+  j["tolerance"] = {{"joint_miss_mm", JsonNumber(n.tolerance_joint.final_error_mm)},
+                    {"joint_predicted_miss_mm", JsonNumber(n.tolerance_predicted_mm)},
+                    {"endpoint_final_error_mm", JsonNumber(n.tolerance_endpoint.final_error_mm)}};
   j["realtime_factor"] = realtime_factor;
   return j.dump(2) + "\n";
 }

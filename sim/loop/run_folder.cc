@@ -14,6 +14,7 @@
 #include "common/errors.h"
 #include "control/supervisor.h"
 #include "vision/spot_measurement.h"
+#include "sim/loop/json_number.h"
 
 namespace beamguide::sim {
 
@@ -55,7 +56,6 @@ std::string EventsCsv(const RunResult& r) {
   return out.str();
 }
 
-nlohmann::json JsonNum(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -67,21 +67,21 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["sensor"] = s.sensor_type;
   j["detector"] = s.detector_name;
   j["seed"] = s.seed;
-  j["settle_time_s"] = JsonNum(m.settle_time_s);
-  j["steady_error_mm"] = JsonNum(m.steady_error_mm);
-  j["steady_error_norm_mm"] = JsonNum(m.steady_error_norm_mm);
-  j["steady_vibration_mm"] = JsonNum(m.steady_vibration_mm);
-  j["lag_constant_x_mm"] = JsonNum(m.lag_constant_x_mm);
-  j["lag_constant_y_mm"] = JsonNum(m.lag_constant_y_mm);
-  j["max_error_mm"] = JsonNum(m.max_error_mm);
-  j["peak_error_accel_mm"] = JsonNum(m.peak_error_accel_mm);
-  j["lag_constant_mm"] = JsonNum(m.lag_constant_mm);
-  j["rms_error_constant_mm"] = JsonNum(m.rms_error_constant_mm);
-  j["final_error_mm"] = JsonNum(m.final_error_mm);
+  j["settle_time_s"] = JsonNumber(m.settle_time_s);
+  j["steady_error_mm"] = JsonNumber(m.steady_error_mm);
+  j["steady_error_norm_mm"] = JsonNumber(m.steady_error_norm_mm);
+  j["steady_vibration_mm"] = JsonNumber(m.steady_vibration_mm);
+  j["lag_constant_x_mm"] = JsonNumber(m.lag_constant_x_mm);
+  j["lag_constant_y_mm"] = JsonNumber(m.lag_constant_y_mm);
+  j["max_error_mm"] = JsonNumber(m.max_error_mm);
+  j["peak_error_accel_mm"] = JsonNumber(m.peak_error_accel_mm);
+  j["lag_constant_mm"] = JsonNumber(m.lag_constant_mm);
+  j["rms_error_constant_mm"] = JsonNumber(m.rms_error_constant_mm);
+  j["final_error_mm"] = JsonNumber(m.final_error_mm);
   j["losses"] = m.losses;
   j["reacquired"] = m.reacquired;
-  j["lost_at_s"] = JsonNum(m.lost_at_s >= 0 ? m.lost_at_s : NAN);
-  j["reacquired_at_s"] = JsonNum(m.reacquired_at_s >= 0 ? m.reacquired_at_s : NAN);
+  j["lost_at_s"] = JsonNumber(m.lost_at_s >= 0 ? m.lost_at_s : NAN);
+  j["reacquired_at_s"] = JsonNumber(m.reacquired_at_s >= 0 ? m.reacquired_at_s : NAN);
   j["realtime_factor"] = m.realtime_factor;
   j["frames"] = r.timing.frames;
   j["timing_s"] = {{"physics", r.timing.physics_s}, {"render", r.timing.render_s}, {"detect", r.timing.detect_s},
