@@ -2,6 +2,8 @@
 // factory (standard spot: sigma 1.5 px, 1000 e-, 10 e-/px, 2 e- read noise,
 // 16-bit, offset 100 ADU, drifting along a closed path of 100 frames), and
 // gauss-mle fits per second per core on an 11 x 11 (2*3 sigma + 1) window.
+// Corner/cog: the closed loop's steady state, the spot on a pixel corner
+// (63.5, 63.5) at 57k e- (cog's window re-centring takes two passes there).
 // Read the CPU column: with other jobs on the machine, wall time inflates.
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
@@ -32,8 +34,21 @@ std::vector<bv::ImageFrame> Frames(int n) {
   return frames;
 }
 
-void BM_Detector(benchmark::State& state, const std::string& name) {
-  static const std::vector<bv::ImageFrame> frames = Frames(100);
+// 100 noisy frames of a still spot on a pixel corner, closed-loop signal.
+std::vector<bv::ImageFrame> CornerFrames(int n) {
+  beamguide::Rng rng(8);
+  std::vector<bv::ImageFrame> frames;
+  bv::testing::SpotSpec s;
+  s.u_px = s.v_px = 63.5;
+  s.signal_e = 57000.0;
+  for (int i = 0; i < n; ++i) frames.push_back(bv::testing::RenderFrame(bv::testing::FrameSpec{}, {s}, rng));
+  return frames;
+}
+
+void BM_Detector(benchmark::State& state, const std::string& name, bool corner) {
+  static const std::vector<bv::ImageFrame> drifting = Frames(100);
+  static const std::vector<bv::ImageFrame> still = CornerFrames(100);
+  const std::vector<bv::ImageFrame>& frames = corner ? still : drifting;
   YAML::Node cfg;
   cfg["offset_adu"] = 100.0;
   const bv::CameraModel camera{bv::CameraModel::Params{}};
@@ -97,8 +112,9 @@ void BM_GaussMleFit(benchmark::State& state) {
 
 const int kRegistered = [] {
   for (const std::string& name : bv::SpotDetectorNames()) {
-    benchmark::RegisterBenchmark(("Detect/" + name).c_str(), BM_Detector, name)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("Detect/" + name).c_str(), BM_Detector, name, false)->Unit(benchmark::kMicrosecond);
   }
+  benchmark::RegisterBenchmark("Corner/cog", BM_Detector, std::string("cog"), true)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("GaussMleFit/11x11", BM_GaussMleFit)->Unit(benchmark::kMicrosecond);
   return 0;
 }();

@@ -22,7 +22,8 @@ CogDetector::CogDetector(const Params& params, const CameraModel& camera)
 
 SpotMeasurement CogDetector::Detect(const ImageFrame& frame) {
   detail::CheckFrame(frame, "cog");
-  const Core core = detail::MeasureCore(frame, params_);
+  Core core = detail::MeasureCore(frame, params_);
+  detail::RecentreWindow(frame.image, params_, params_, params_.window_half_px, core);
   return detail::ToMeasurement(core, params_, camera_);
 }
 

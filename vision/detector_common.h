@@ -72,6 +72,15 @@ Core MeasureCore(const ImageFrame& frame, const DetectionParams& params, int h =
 // Same around a given peak (no search; no ambiguity test).
 Core MeasureAt(const ImageFrame& frame, const DetectionParams& params, const Peak& peak, int h);
 
+// Re-centres the core's centre of gravity (WindowRecentring in detectors.h):
+// the (2h+1) px box on the estimate with fractional edge pixels, Newton steps
+// to its fixed point; the background stays the core's ring level. Updates
+// u_px, v_px, the covariance (of the fixed point: the window follows the
+// noise), signal and sigma_px. Only for a found / saturated / ambiguous core
+// (a no-spot or on-border core is left as it is). Returns the passes run.
+int RecentreWindow(const cv::Mat& image, const DetectionParams& params, const WindowRecentring& recentring,
+                   int h, Core& c);
+
 // Window [x0..x1] x [y0..y1] of the image as doubles in ADU, row-major.
 void ExtractWindow(const cv::Mat& image, int x0, int y0, int x1, int y1, std::vector<double>& out);
 

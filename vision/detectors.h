@@ -58,17 +58,49 @@ struct DetectionParams {
   void ValidateDetection(const std::string& prefix) const;
 };
 
+// Window re-centring (cog, blob). The first centroid comes from the window
+// on the peak pixel; for a spot off that pixel's centre (worst on a pixel
+// corner, where the closed loop holds it) that window is asymmetric and the
+// truncated spot pulls the centroid toward the peak pixel (~0.06 px for
+// sigma 1.5 px in a 7x7 window, up to 0.04 px at a quarter-pixel phase). Each
+// pass centres a (2h+1) px wide box with 2 px wide linear ramps at its edges (full
+// weight to h - 1/2 from the estimate, none beyond h + 3/2) on the estimate and
+// takes a Newton step toward the fixed point "the box centred on u has its
+// centroid at u" (the slope comes from the ramps). It stops when the box's
+// centroid is within recentre_tolerance_px of its centre, or after
+// recentre_passes (the box stays within 1 px of the peak pixel).
+//   recentre_passes        3     0: the window stays on the peak pixel (old cog)
+//   recentre_tolerance_px  0.01
+struct WindowRecentring {
+  int recentre_passes = 3;
+  double recentre_tolerance_px = 1e-2;
+  template <class V>
+  void VisitRecentring(V& v) {
+    v("recentre_passes", recentre_passes);
+    v("recentre_tolerance_px", recentre_tolerance_px);
+  }
+  // Throws ConfigError naming `prefix + key`.
+  void ValidateRecentring(const std::string& prefix) const;
+};
+
 // cog: background-subtracted, intensity-weighted centre of gravity in the
-// window around the brightest (hot-pixel-proof) peak. No own keys; its window
-// defaults to window_half_px = 3 (about 2 sigma of a 1.5 px spot: a wider
-// window only adds background noise, 0.14 px rms at 5 against 0.088 px at 3).
+// window around the brightest (hot-pixel-proof) peak, re-centred on its own
+// estimate (WindowRecentring). Its window defaults to window_half_px = 3
+// (about 2 sigma of a 1.5 px spot: a wider window only adds background noise,
+// 0.14 px rms at 5 against 0.088 px at 3).
 class CogDetector : public SpotDetector {
  public:
-  struct Params : DetectionParams {
+  struct Params : DetectionParams, WindowRecentring {
     Params() { window_half_px = 3; }
     template <class V>
-    void VisitFields(V& v) { VisitDetection(v); }
-    void Validate() const { ValidateDetection("cog."); }
+    void VisitFields(V& v) {
+      VisitDetection(v);
+      VisitRecentring(v);
+    }
+    void Validate() const {
+      ValidateDetection("cog.");
+      ValidateRecentring("cog.");
+    }
   };
   CogDetector(const Params& params, const CameraModel& camera);
   SpotMeasurement Detect(const ImageFrame& frame) override;
@@ -221,10 +253,10 @@ class CorrelationDetector : public SpotDetector {
 // (roundness < min_roundness), keep the strongest; a runner-up with more than
 // ambiguous_ratio of its signal -> ambiguous. Centre: background-subtracted
 // centre of gravity in the window (default half-size 3, as cog) around the
-// component's peak.
+// component's peak, re-centred on its estimate as in cog (WindowRecentring).
 class BlobDetector : public SpotDetector {
  public:
-  struct Params : DetectionParams {
+  struct Params : DetectionParams, WindowRecentring {
     Params() { window_half_px = 3; }  // as cog
     double threshold_sigmas = 4.0;
     int min_area_px = 3;
@@ -232,6 +264,7 @@ class BlobDetector : public SpotDetector {
     template <class V>
     void VisitFields(V& v) {
       VisitDetection(v);
+      VisitRecentring(v);
       v("threshold_sigmas", threshold_sigmas);
       v("min_area_px", min_area_px);
       v("min_roundness", min_roundness);

@@ -153,6 +153,7 @@ SpotMeasurement CorrelationDetector::Detect(const ImageFrame& frame) {
 // ---------------------------------------------------------------- blob
 void BlobDetector::Params::Validate() const {
   ValidateDetection("blob.");
+  ValidateRecentring("blob.");
   RequirePositive(threshold_sigmas, "blob.threshold_sigmas");
   if (min_area_px < 1) throw ConfigError("blob.min_area_px must be >= 1 (got " + std::to_string(min_area_px) + ")");
   RequireInRange(min_roundness, 0.0, 1.0, "blob.min_roundness");
@@ -254,6 +255,7 @@ SpotMeasurement BlobDetector::Detect(const ImageFrame& frame) {
   std::sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.signal > b.signal; });
   // the strongest round candidate is the beam, measured like cog around its peak
   Core core = detail::MeasureAt(frame, params_, cands[0].peak, params_.window_half_px);
+  detail::RecentreWindow(img, params_, params_, params_.window_half_px, core);
   SpotMeasurement m = detail::ToMeasurement(core, params_, camera_);
   if (core.status == SpotStatus::kNoSpot || core.status == SpotStatus::kOnBorder) return m;
   if (cands.size() > 1 && cands[1].signal > params_.ambiguous_ratio * cands[0].signal) {

@@ -131,16 +131,18 @@ TEST(SpotDetectors, AccuracyAgainstCrlb) {
   // Bounds on RMSE / CRLB (exact bound 0.0724 px for sigma 1.5 px, 1000 e-,
   // 10 e-/px, 2 e- read noise, 11 x 11 window). gauss-mle: the 10%.
   // The others: measured ratio at 1000 frames on this seed (gauss-mle 2000), plus ~10%:
-  //  - cog 1.21 (7x7 window: background noise weighted by x^2 of the window),
+  //  - cog 1.07 (7x7 window re-centred on the estimate: background noise
+  //    weighted by x^2 of the window; 1.21 with the window on the peak pixel,
+  //    whose truncation bias grows with the sub-pixel phase, cog_window_test.cc),
   //  - cog-threshold 1.11 and iwcog 1.10 (both suppress the background pixels),
   //  - correlation 1.08 (the NCC peak is close to a matched filter; the
   //    log-parabola interpolation costs a little),
-  //  - blob 1.21 (it measures like cog, around its chosen component),
+  //  - blob 1.07 (it measures like cog, around its chosen component),
   //  - moments-binary 2.36 and vpdot2 2.32 (binary area centroids: each pixel
   //    counts 0 or 1, so the information in the grey levels is thrown away).
   const std::map<std::string, double> bound = {
-      {"gauss-mle", 1.10},     {"cog", 1.35},          {"cog-threshold", 1.25}, {"iwcog", 1.25},
-      {"moments-binary", 2.65}, {"correlation", 1.20}, {"blob", 1.35},          {"vpdot2", 2.6}};
+      {"gauss-mle", 1.10},     {"cog", 1.20},          {"cog-threshold", 1.25}, {"iwcog", 1.25},
+      {"moments-binary", 2.65}, {"correlation", 1.20}, {"blob", 1.20},          {"vpdot2", 2.6}};
   const char* only = std::getenv("BEAMGUIDE_VISION_ONLY");  // exploration: one detector
   for (const auto& name : SpotDetectorNames()) {
     if (only && name != only) continue;
@@ -375,8 +377,8 @@ TEST(SpotDetectors, BadInput) {
 // with its state kept, stays within its stated bound (as in AccuracyAgainstCrlb).
 TEST(SpotDetectors, TrackingAccuracy) {
   const std::map<std::string, double> bound = {
-      {"gauss-mle", 1.10},     {"cog", 1.35},          {"cog-threshold", 1.25}, {"iwcog", 1.25},
-      {"moments-binary", 2.65}, {"correlation", 1.20}, {"blob", 1.35},          {"vpdot2", 2.6}};
+      {"gauss-mle", 1.10},     {"cog", 1.20},          {"cog-threshold", 1.25}, {"iwcog", 1.25},
+      {"moments-binary", 2.65}, {"correlation", 1.20}, {"blob", 1.20},          {"vpdot2", 2.6}};
   const double crlb = 0.0724;  // exact bound of the standard case, phase-averaged
   Rng rng(29);
   FrameSpec fs;
