@@ -23,6 +23,7 @@
 #include "apps/command.h"
 #include "apps/sweep.h"
 #include "common/atomic_file.h"
+#include "common/shell_quote.h"
 #include "common/config_reader.h"
 #include "common/errors.h"
 #include "data/bench_runner.h"
@@ -191,7 +192,7 @@ int RunBenchCommand(const BenchArgs& args) {
     if (python.empty() || !fs::exists(script, ec)) {
       std::cerr << "beamguide: warning: no python or " << script << ": plots skipped\n";
     } else {
-      const std::string cmd = "'" + python + "' '" + script + "' '" + out.string() + "' 1>&2";
+      const std::string cmd = ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(out.string()) + " 1>&2";
       if (std::system(cmd.c_str()) != 0) std::cerr << "beamguide: warning: plotting failed: " << cmd << "\n";
     }
   }

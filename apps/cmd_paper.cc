@@ -13,6 +13,7 @@
 
 #include "apps/command.h"
 #include "common/atomic_file.h"
+#include "common/shell_quote.h"
 #include "sim/loop/paper.h"
 
 namespace beamguide::apps {
@@ -44,8 +45,9 @@ int RunPaperCommand(const PaperOptions& o) {
   WriteFileAtomic(o.out + "/summary.json", sim::PaperSummaryJson(runs, rtf));
   WriteFileAtomic(o.out + "/report.md", sim::PaperReportMarkdown(runs, rtf, wall));
   if (!o.no_plots) {
-    const std::string cmd = std::string("\"") + BEAMGUIDE_PYTHON + "\" \"" + BEAMGUIDE_SOURCE_DIR +
-                            "/scripts/plot_paper.py\" \"" + o.out + "\"";
+    const std::string cmd = ShellQuote(BEAMGUIDE_PYTHON) + " " +
+                            ShellQuote(std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_paper.py") + " " +
+                            ShellQuote(o.out);
     if (std::string(BEAMGUIDE_PYTHON).empty() || std::system(cmd.c_str()) != 0) {
       std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
     }

@@ -11,6 +11,7 @@
 
 #include "common/atomic_file.h"
 #include "common/revision.h"
+#include "common/shell_quote.h"
 #include "common/errors.h"
 #include "control/supervisor.h"
 #include "vision/spot_measurement.h"
@@ -112,7 +113,7 @@ bool RunPlotScript(const std::string& script_name, const std::string& dir) {
     std::cerr << "beamguide: plots skipped (no python with matplotlib, or " << script << " missing)\n";
     return false;
   }
-  const std::string cmd = "\"" + python + "\" \"" + script + "\" \"" + dir + "\"";
+  const std::string cmd = ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(dir);
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << "beamguide: plotting " << dir << " failed\n";
     return false;
