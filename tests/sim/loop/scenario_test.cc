@@ -132,7 +132,7 @@ TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
 // it, before anything is simulated or measured.
 TEST(RunCommand, UnusableOutputFolderFailsFirst) {
   const std::string file = WriteTemp("not_a_folder.txt", "x\n");
-  for (const std::string cmd : {std::string(" run ") + kDir + "/impulse_endpoint.yaml --no-plots --out ",
+  for (const std::string& cmd : {std::string(" run ") + kDir + "/impulse_endpoint.yaml --no-plots --out ",
                                 std::string(" identify ") + kDir + "/tracking_improved_across.yaml --no-plots --out "}) {
     const std::string log = ::testing::TempDir() + "unusable_out.log";
     const int status = std::system((std::string(BEAMGUIDE_CLI) + cmd + file + "/out > " + log + " 2>&1").c_str());
