@@ -25,7 +25,7 @@ RunMetrics RunPaperScenario(const std::string& name) {
 // Section 4.1: joint control rings for about the paper's 1.2 s (measured
 // 1.14 s); endpoint control settles faster by more than the paper's ratio
 // 1.2 / 0.75 = 1.6 (measured 0.38 s, ratio 3.0) and ends without the
-// backlash's steady error (measured 0.0002 mm against 0.024 mm).
+// backlash's steady error (measured 0.0000 mm against 0.024 mm).
 TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   const RunMetrics joint = RunPaperScenario("impulse_joint");
   const RunMetrics endpoint = RunPaperScenario("impulse_endpoint");
@@ -35,7 +35,7 @@ TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   EXPECT_GE(joint.settle_time_s / endpoint.settle_time_s, 1.6);
   EXPECT_LT(endpoint.steady_error_mm, 0.02);
   // and no limit cycle hides behind that mean (a dither smaller than the
-  // backlash left a 2.7 Hz cycle of 0.03 mm RMS; measured 0.001 mm)
+  // backlash left a 2.7 Hz cycle of 0.03 mm RMS; measured 0.0001 mm)
   EXPECT_LT(endpoint.steady_vibration_mm, 0.01);
   EXPECT_GT(joint.max_error_mm, 0.2);  // the impulse really moved the tip
 }
@@ -48,16 +48,16 @@ TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
   const RunMetrics endpoint = RunPaperScenario("load_endpoint");
   EXPECT_NEAR(joint.steady_error_mm, 0.6, 0.1);
   EXPECT_LT(endpoint.steady_error_mm, 0.05);
-  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);  // measured 0.0006 mm
+  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);  // measured 0.0004 mm
 }
 
 // Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
-// along link 2: about 1 to 3 mm while accelerating (measured 1.14) and 0.3 to
+// along link 2: about 1 to 3 mm while accelerating (measured 1.17) and 0.3 to
 // 0.7 mm at constant speed (measured 0.66 lag, 0.68 RMS; paper: 2 and
 // 0.5 mm). The improved law (integral + announced velocity as feed-forward,
 // with the flexible-axis compensator designed on the measured response)
 // stays under the 0.05 mm at constant speed in both directions, lag
-// and RMS alike (measured RMS 0.005 along, 0.017 across; before the design
+// and RMS alike (measured RMS 0.006 along, 0.018 across; before the design
 // the 3.3 Hz ringing left 0.20 and 0.46 mm).
 TEST(PaperExperiments, TrackingTheMovingBeam) {
   const RunMetrics paper = RunPaperScenario("tracking_paper_along");
