@@ -68,6 +68,7 @@ void PrintMetric(const char* name, double value, const char* unit) {
 
 int Run(const RunOptions& o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  sim::CheckScenarioBlocks(scenario);
   PrepareOutputFolder(o.out, "run folder");  // before the simulation, not after
   // a progress line on a terminal; in a log only the start and the end
   const bool tty = isatty(fileno(stderr));

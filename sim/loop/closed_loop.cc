@@ -49,6 +49,21 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
 
 }  // namespace
 
+void CheckScenarioBlocks(const Scenario& s) {
+  YAML::Node program_node = YAML::Clone(s.program);
+  if (s.start_at_tip) program_node["start_m"] = std::vector<double>{0.0, 0.0};  // the tip is known only at run time
+  (void)guidance::PathProgram::FromYaml(program_node, s.source + ": guidance.program");
+  guidance::BeamManipulator::Params manipulator_params;
+  LoadParams(s.manipulator, s.source + ": guidance.manipulator", manipulator_params);
+  try {
+    (void)MakeSensorChain(s.sensor_type, s.sensor_params, s.detector_name, s.detector_params, Rng(s.seed), s.source);
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    if (what.find(s.source) != std::string::npos) throw;
+    throw ConfigError(s.source + ": " + what);  // the detector's own errors do not know the file
+  }
+}
+
 RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record) {
   const auto wall_start = Clock::now();
   RunResult result;

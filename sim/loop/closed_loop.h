@@ -77,6 +77,11 @@ struct FrameContext {
 using RecordSink =
     std::function<void(const vision::ImageFrame&, const vision::SpotTruth&, const FrameContext&)>;
 
+// Builds the guidance program, the beam manipulator and the sensor chain of a
+// scenario without running it, so that their configuration errors surface
+// before any work (LoadScenario checks the other blocks). Throws ConfigError.
+void CheckScenarioBlocks(const Scenario& scenario);
+
 // Runs a scenario to its end. `progress(fraction)` is called now and then.
 // `record` (optional) receives every rendered camera frame with its truth.
 RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress = {},

@@ -41,7 +41,8 @@ std::vector<PaperRun> PaperRuns(const std::string& dir) {
     PaperRun r;
     r.key = row[0];
     r.scenario = dir + "/" + row[1];
-    r.loaded = LoadScenario(r.scenario);  // all configuration errors surface before any run
+    r.loaded = LoadScenario(r.scenario);
+    CheckScenarioBlocks(r.loaded);  // all configuration errors surface before any run
     runs.push_back(std::move(r));
   }
   return runs;

@@ -96,7 +96,8 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& where) {
     throw ConfigError(where + ": sensor.type must be camera, psd or quad-cell (got '" + s.sensor_type + "')");
   }
   if (sensor) {
-    const char* block = s.sensor_type == "camera" ? "camera" : s.sensor_type == "psd" ? "psd" : "quad_cell";
+    const std::string block = s.sensor_type == "camera" ? "camera" : s.sensor_type == "psd" ? "psd" : "quad_cell";
+    // the other types' blocks may stay: a scenario built on a camera scenario inherits its camera block
     if (sensor[block]) s.sensor_params = YAML::Clone(sensor[block]);
   }
 

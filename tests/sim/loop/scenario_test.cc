@@ -72,6 +72,17 @@ TEST(Scenario, BadValuesAndFilesAreClearErrors) {
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.mode=magic"}, {"controller.mode"});
   ExpectConfigError(WriteTemp("d.yaml", "name: [unclosed\n"), {}, {"d.yaml", "malformed"});
   EXPECT_THROW(LoadScenario(kDir + "/does_not_exist.yaml"), InputError);
+  // the blocks built only at run time are checked before it, naming the file
+  for (const std::string& bad : {std::string("detector.params.bogus=1"), std::string("sensor.camera.exposure_s=-1"),
+                                 std::string("guidance.manipulator.tau_s=-1")}) {
+    const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {bad});
+    try {
+      CheckScenarioBlocks(s);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("impulse_endpoint.yaml"), std::string::npos) << e.what();
+    }
+  }
   // a control period that is not a whole number of physics steps
   const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"control_period_s=0.0009"});
   EXPECT_THROW(RunScenario(s), ConfigError);
