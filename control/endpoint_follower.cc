@@ -25,6 +25,7 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(dither1_rad_s, "follower.dither1_rad_s");
   RequireNonNegative(dither2_rad_s, "follower.dither2_rad_s");
   RequireInRange(dither_hz, 1e-3, 0.5 / period_s, "follower.dither_hz");
+  RequireNonNegative(dither_ramp_s, "follower.dither_ramp_s");
   limits.Validate();
   singularity.Validate();
 }
@@ -101,8 +102,9 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   out.accel_limited = limited.accel_limited;
   previous_qd_ = out.qd_ref_rad_s;
   // dither after the limits: it is not part of the motion the limits protect
-  const double phase = 2.0 * M_PI * p.dither_hz * p.period_s * static_cast<double>(tick_++);
-  out.dither_rad_s = std::sin(phase) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
+  const double elapsed_s = p.period_s * static_cast<double>(tick_++);
+  const double ramp = p.dither_ramp_s > 0.0 ? std::min(1.0, elapsed_s / p.dither_ramp_s) : 1.0;
+  out.dither_rad_s = ramp * std::sin(2.0 * M_PI * p.dither_hz * elapsed_s) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
   out.qd_ref_rad_s += out.dither_rad_s;
 
   // integrate the error unless the output is limited (anti-windup)

@@ -32,7 +32,8 @@
 //
 // Dither: with the beam still, the drive's Coulomb friction sticks and the
 // linear design does not apply. An optional zero-mean sine (dither1/2_rad_s at
-// dither_hz, well above the modes) is added to each joint's speed reference
+// dither_hz, well above the modes, ramped in over dither_ramp_s so that its
+// first half period does not step the motor) is added to each joint's speed reference
 // after the limits and keeps the motor sliding. Its motor excursion,
 // amplitude / (2 pi dither_hz), is best about the transmission's backlash
 // width: smaller breaks stiction but leaves the link free in the dead band,
@@ -83,6 +84,7 @@ class EndpointFollower {
     double dither1_rad_s = 0.0;
     double dither2_rad_s = 0.0;
     double dither_hz = 125.0;
+    double dither_ramp_s = 0.0;  // the amplitude rises linearly over this time after a start or Reset()
     JointLimits limits;
     SingularityParams singularity;
 
@@ -108,6 +110,7 @@ class EndpointFollower {
       v("dither1_rad_s", dither1_rad_s);
       v("dither2_rad_s", dither2_rad_s);
       v("dither_hz", dither_hz);
+      v("dither_ramp_s", dither_ramp_s);
       v.Child("limits", limits);
       v.Child("singularity", singularity);
     }

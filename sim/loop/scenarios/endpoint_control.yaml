@@ -46,3 +46,7 @@ controller:
     dither1_rad_s: 0.04
     dither2_rad_s: 0.08
     dither_hz: 125
+    # a sine switched on at full amplitude has a mean over its first half
+    # period: the motor steps by 2 A / w (2e-4 rad) and the tip dips 0.13 mm.
+    # Ramped in over 0.1 s (and again after every law change) it does not.
+    dither_ramp_s: 0.1

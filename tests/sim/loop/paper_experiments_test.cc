@@ -40,6 +40,16 @@ TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
   EXPECT_GT(joint.max_error_mm, 0.2);  // the impulse really moved the tip
 }
 
+// Before the impulse nothing moves: the stiction dither is ramped in, so its
+// start does not kick the motor (switched on at full amplitude it dipped the
+// tip by 0.13 mm; measured 0.0003 mm).
+TEST(PaperExperiments, TheDitherStartsWithoutAKick) {
+  const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/impulse_endpoint.yaml", {"duration_s=0.48"});
+  double worst_mm = 0.0;
+  for (const auto& row : RunScenario(s).samples) worst_mm = std::max(worst_mm, std::fabs(row.true_y_m) * 1e3);
+  EXPECT_LT(worst_mm, 0.01);
+}
+
 // Section 4.2: 5 N along the flexible axis. Joint control: 0.6 +- 0.1 mm
 // (measured 0.68: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
 // control pulls the tip back under 0.05 mm (measured 0.0000 mm at 2.5-3 s).
