@@ -16,16 +16,7 @@ class Biquad {
   // phase at w, +90 deg lead below, -90 deg lag above.
   static Biquad BandPass(double centre_hz, double q, double period_s) {
     const double w = 2.0 * M_PI * centre_hz;
-    const double k = w / std::tan(w * period_s / 2.0);  // pre-warped bilinear constant
-    const double a = w / q;
-    const double d = k * k + a * k + w * w;
-    Biquad f;
-    f.b0_ = a * k / d;
-    f.b1_ = 0.0;
-    f.b2_ = -a * k / d;
-    f.a1_ = 2.0 * (w * w - k * k) / d;
-    f.a2_ = (k * k - a * k + w * w) / d;
-    return f;
+    return Bilinear(0.0, w / q, 0.0, 1.0, w / q, w * w, centre_hz, period_s);
   }
 
   // Any H(s) = (n2 s^2 + n1 s + n0) / (d2 s^2 + d1 s + d0) by the bilinear
