@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "common/config_reader.h"
 #include "control/encoder.h"
@@ -47,21 +48,36 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
       FrameOf(forces.front().frame));
 }
 
-}  // namespace
-
-void CheckScenarioBlocks(const Scenario& s) {
+// The scenario's blocks that only RunScenario builds (CheckScenarioBlocks
+// builds the same ones early). The program starts at `tip_W` when start_at_tip.
+guidance::PathProgram BuildProgram(const Scenario& s, const Eigen::Vector2d& tip_W) {
   YAML::Node program_node = YAML::Clone(s.program);
-  if (s.start_at_tip) program_node["start_m"] = std::vector<double>{0.0, 0.0};  // the tip is known only at run time
-  (void)guidance::PathProgram::FromYaml(program_node, s.source + ": guidance.program");
-  guidance::BeamManipulator::Params manipulator_params;
-  LoadParams(s.manipulator, s.source + ": guidance.manipulator", manipulator_params);
+  if (s.start_at_tip) program_node["start_m"] = std::vector<double>{tip_W.x(), tip_W.y()};
+  return guidance::PathProgram::FromYaml(program_node, s.source + ": guidance.program");
+}
+
+guidance::BeamManipulator::Params ManipulatorParams(const Scenario& s) {
+  guidance::BeamManipulator::Params p;
+  LoadParams(s.manipulator, s.source + ": guidance.manipulator", p);
+  return p;
+}
+
+std::unique_ptr<SensorChain> BuildSensor(const Scenario& s, const Rng& rng) {
   try {
-    (void)MakeSensorChain(s.sensor_type, s.sensor_params, s.detector_name, s.detector_params, Rng(s.seed), s.source);
+    return MakeSensorChain(s.sensor_type, s.sensor_params, s.detector_name, s.detector_params, rng, s.source);
   } catch (const ConfigError& e) {
     const std::string what = e.what();
     if (what.find(s.source) != std::string::npos) throw;
     throw ConfigError(s.source + ": " + what);  // the detector's own errors do not know the file
   }
+}
+
+}  // namespace
+
+void CheckScenarioBlocks(const Scenario& s) {
+  (void)BuildProgram(s, Eigen::Vector2d::Zero());  // the tip is known only at run time
+  (void)ManipulatorParams(s);
+  (void)BuildSensor(s, Rng(s.seed));
 }
 
 RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record) {
@@ -81,20 +97,13 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
   const ArmState initial = plant.State();
 
   // the guidance system: its program starts where the tip is
-  YAML::Node program_node = YAML::Clone(s.program);
-  if (s.start_at_tip) {
-    program_node["start_m"] = std::vector<double>{initial.X_WT.translation().x(), initial.X_WT.translation().y()};
-  }
-  const guidance::PathProgram program = guidance::PathProgram::FromYaml(program_node, s.source + ": guidance.program");
-  guidance::BeamManipulator::Params manipulator_params;
-  LoadParams(s.manipulator, s.source + ": guidance.manipulator", manipulator_params);
-  guidance::BeamManipulator manipulator(manipulator_params);
+  const guidance::PathProgram program = BuildProgram(s, initial.X_WT.translation().head<2>());
+  guidance::BeamManipulator manipulator(ManipulatorParams(s));
   manipulator.Reset(program.start_W());
 
   // the sensor, with its own random stream
   const Rng run_rng(s.seed);
-  auto sensor = MakeSensorChain(s.sensor_type, s.sensor_params, s.detector_name, s.detector_params,
-                                run_rng.Split("sensor"), s.source);
+  auto sensor = BuildSensor(s, run_rng.Split("sensor"));
   FrameContext context;  // updated after every physics step, read by the recorder
   if (record) {
     sensor->set_frame_sink([&record, &context](const vision::ImageFrame& f, const vision::SpotTruth& t) {
@@ -222,6 +231,7 @@ RunResult RunScenario(const Scenario& s, const std::function<void(double)>& prog
       row.q2_rad = state.q_rad[1];
       row.qd1_ref_rad_s = qd_sent[0];
       row.qd2_ref_rad_s = qd_sent[1];
+      row.qd1_dither_rad_s = dither[0];
       row.qd2_dither_rad_s = dither[1];
       row.encoder2 = state.encoder2_counts;
       row.theta1_est_rad = theta1.theta1_rad();

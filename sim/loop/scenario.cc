@@ -131,15 +131,17 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& where) {
   s.joint.geometry = nominal;
   if (controller) {
     // what the plant and the scenario fix cannot be set again in the controller
-    const std::pair<const char*, const char*> derived[] = {
-        {"follower.encoder2", "the arm's joint-2 encoder: set arm.joint2.encoder"},
-        {"follower.period_s", "the control period: set control_period_s"},
-        {"joint.period_s", "the control period: set control_period_s"}};
-    for (const auto& [key, why] : derived) {
-      const std::string k(key);
-      const std::string block = k.substr(0, k.find('.')), field = k.substr(k.find('.') + 1);
-      if (controller[block] && controller[block].IsMap() && controller[block][field]) {
-        throw ConfigError(where + ": controller." + k + " is " + why);
+    const struct {
+      const char* block;
+      const char* field;
+      const char* why;
+    } derived[] = {{"follower", "encoder2", "the arm's joint-2 encoder: set arm.joint2.encoder"},
+                   {"follower", "period_s", "the control period: set control_period_s"},
+                   {"joint", "period_s", "the control period: set control_period_s"}};
+    for (const auto& d : derived) {
+      const YAML::Node block = controller[d.block];
+      if (block && block.IsMap() && block[d.field]) {
+        throw ConfigError(where + ": controller." + d.block + "." + d.field + " is " + d.why);
       }
     }
     LoadParams(controller["follower"], where + ": controller.follower", s.follower);
