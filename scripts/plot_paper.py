@@ -3,7 +3,6 @@
 
 Usage: plot_paper.py OUT_DIR (the folder with one run folder per experiment).
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -12,16 +11,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from timeseries import read_timeseries  # noqa: E402  (scripts/timeseries.py)
+
 
 def load(out, key):
-    path = Path(out) / key / "timeseries.csv"
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    c = {k: [float(r[k]) if k not in ("mode", "meas_status") else r[k] for r in rows] for k in rows[0]}
-    # the motion command: the speed reference without the stiction dither (125 Hz, zero mean)
-    dither = c.get("qd2_dither_rad_s", [0.0] * len(c["t_s"]))
-    c["qd2_motion_rad_s"] = [q - d for q, d in zip(c["qd2_ref_rad_s"], dither)]
-    return c
+    return read_timeseries(Path(out) / key)
 
 
 def band(ax):

@@ -5,7 +5,6 @@ error.png: true beam offset along the flexible axis (y) and along link 2 (x)
 against time, with the 0.12 mm settling band; speed_ref.png: the joint speed
 references (the paper's Figs. 6 and 9 show joint 2's).
 """
-import csv
 import sys
 from pathlib import Path
 
@@ -14,18 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read(folder):
-    with open(Path(folder) / "timeseries.csv", newline="") as f:
-        rows = list(csv.DictReader(f))
-    cols = {k: [] for k in rows[0].keys()} if rows else {}
-    for r in rows:
-        for k, v in r.items():
-            try:
-                cols[k].append(float(v))
-            except ValueError:
-                cols[k].append(v)
-    return cols
+from timeseries import read_timeseries  # noqa: E402  (scripts/timeseries.py)
 
 
 def shade_modes(ax, c):
@@ -42,7 +30,7 @@ def shade_modes(ax, c):
 
 
 def main(folder):
-    c = read(folder)
+    c = read_timeseries(folder)
     if not c:
         print(f"plot_run: {folder}/timeseries.csv is empty", file=sys.stderr)
         return 1
@@ -64,10 +52,8 @@ def main(folder):
 
     fig, ax = plt.subplots(figsize=(8, 3.6))
     shade_modes(ax, c)
-    # joint 2 without the stiction dither (zero mean, 125 Hz): the motion command
-    dither = c.get("qd2_dither_rad_s", [0.0] * len(t))
-    ax.plot(t, [q - d for q, d in zip(c["qd2_ref_rad_s"], dither)], lw=1.0, label="joint 2 (no dither)")
-    ax.plot(t, c["qd1_ref_rad_s"], lw=1.0, label="joint 1", alpha=0.7)
+    ax.plot(t, c["qd2_motion_rad_s"], lw=1.0, label="joint 2 (no dither)")
+    ax.plot(t, c["qd1_motion_rad_s"], lw=1.0, label="joint 1 (no dither)", alpha=0.7)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("speed reference (rad/s)")
     ax.set_title(f"{Path(folder).name}: joint speed references")

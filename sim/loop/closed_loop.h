@@ -45,7 +45,8 @@ struct LoopSample {
   double tip_x_m = 0.0, tip_y_m = 0.0;    // true tip
   double target_x_m = 0.0, target_y_m = 0.0;  // announced final location
   double deflection_m = 0.0;              // tip bending along the flexible axis
-  double qd2_dither_rad_s = 0.0;          // the stiction dither inside qd2_ref (plots take it out)
+  double qd1_dither_rad_s = 0.0;          // the stiction dither inside qd1_ref / qd2_ref (plots take it out)
+  double qd2_dither_rad_s = 0.0;
 };
 
 struct LoopEvent {

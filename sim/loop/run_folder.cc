@@ -36,7 +36,7 @@ std::string TimeSeriesCsv(const RunResult& r) {
   std::ostringstream out;
   out << "t_s,mode,beam_on,true_x_mm,true_y_mm,meas_found,meas_status,meas_x_mm,meas_y_mm,q1_rad,q2_rad,"
          "qd1_ref_rad_s,qd2_ref_rad_s,encoder2,theta1_est_rad,beam_x_m,beam_y_m,cmd_x_m,cmd_y_m,tip_x_m,tip_y_m,"
-         "target_x_m,target_y_m,deflection_mm,qd2_dither_rad_s\n";
+         "target_x_m,target_y_m,deflection_mm,qd1_dither_rad_s,qd2_dither_rad_s\n";
   for (const auto& s : r.samples) {
     out << Num(s.t_s) << ',' << ModeName(s.mode) << ',' << (s.beam_on ? 1 : 0) << ',' << Num(s.true_x_m * 1e3)
         << ',' << Num(s.true_y_m * 1e3) << ',' << (s.meas_found ? 1 : 0) << ','
@@ -45,7 +45,8 @@ std::string TimeSeriesCsv(const RunResult& r) {
         << ',' << Num(s.qd2_ref_rad_s) << ',' << s.encoder2 << ',' << Num(s.theta1_est_rad) << ','
         << Num(s.beam_x_m) << ',' << Num(s.beam_y_m) << ',' << Num(s.cmd_x_m) << ',' << Num(s.cmd_y_m) << ','
         << Num(s.tip_x_m) << ',' << Num(s.tip_y_m) << ',' << Num(s.target_x_m) << ',' << Num(s.target_y_m) << ','
-        << Num(s.deflection_m * 1e3) << ',' << Num(s.qd2_dither_rad_s) << '\n';
+        << Num(s.deflection_m * 1e3) << ',' << Num(s.qd1_dither_rad_s) << ','
+        << Num(s.qd2_dither_rad_s) << '\n';
   }
   return out.str();
 }
