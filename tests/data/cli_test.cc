@@ -29,17 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::FreshDir;
+using testing::ReadText;
+using testing::WriteText;
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
 
 struct Result {
   int code = -1;

@@ -29,6 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::FreshDir;
+using testing::ReadText;
+using testing::WriteText;
 using testing::MakeSpotFrame;
 
 DatasetManifest TestManifest() {
@@ -43,12 +45,6 @@ DatasetManifest TestManifest() {
   return m;
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 struct Written {
   std::vector<vision::ImageFrame> frames;

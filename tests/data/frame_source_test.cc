@@ -19,6 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::FreshDir;
+using testing::ReadText;
+using testing::WriteText;
 using testing::MakeSpotFrame;
 
 // a 5-frame dataset with truth
@@ -38,16 +40,6 @@ std::string MakeDataset(const std::string& name) {
   return dir;
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << text;
-}
 // replaces the first occurrence of `from` in a file
 void Edit(const fs::path& p, const std::string& from, const std::string& to) {
   std::string t = ReadText(p);

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "common/rng.h"
@@ -41,6 +43,18 @@ inline vision::ImageFrame MakeSpotFrame(int w, int h, double u, double v, double
     truth->incidence_rad = 0.1 + 1e-3 * index;
   }
   return f;
+}
+
+// A whole file as bytes ("" when it cannot be read), and a file written from bytes.
+inline std::string ReadText(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+inline void WriteText(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << text;
 }
 
 // A fresh empty folder under the test temp dir.
