@@ -7,10 +7,11 @@ function(beamguide_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LINK" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main beamguide_warnings)
+  # tests may call OpenCV themselves (test frames, image files)
+  target_link_libraries(${name} PRIVATE ${T_LINK} ${OpenCV_LIBS} GTest::gtest GTest::gtest_main beamguide_warnings)
   target_compile_definitions(${name} PRIVATE
     BEAMGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BEAMGUIDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    BEAMGUIDE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/data/samples"
     BEAMGUIDE_CLI="$<TARGET_FILE:beamguide>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()

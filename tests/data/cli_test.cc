@@ -15,14 +15,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "data/bench_runner.h"
-#include "data/csv.h"
-#include "data/dataset_writer.h"
-#include "data/frame_source.h"
-#include "sim/optics/camera_renderer.h"
+#include "beamguide/data/bench_runner.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/data/frame_source.h"
+#include "beamguide/sim/optics/camera_renderer.h"
 #include "tests/data/test_frames.h"
-#include "vision/accuracy_stats.h"
-#include "vision/spot_detector.h"
+#include "beamguide/vision/accuracy_stats.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::data {
 namespace {
@@ -377,9 +377,9 @@ TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
 
 TEST(Cli, ReplaysTheRealFramesAsShipped) {
   const std::string cmd = std::string("cd '") + BEAMGUIDE_SOURCE_DIR + "' && '" + BEAMGUIDE_CLI +
-                          "' replay ../shared/realdata/fokuspokus-real1 --quiet > /dev/null 2>&1";
+                          "' replay data/samples/realdata/fokuspokus-real1 --quiet > /dev/null 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0);
-  const Result r = Cli(std::string("replay '") + BEAMGUIDE_SHARED_DIR + "/realdata/laserbeamsize-hene' --quiet");
+  const Result r = Cli(std::string("replay '") + BEAMGUIDE_SAMPLES_DIR + "/realdata/laserbeamsize-hene' --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 frames
 }
@@ -417,7 +417,7 @@ TEST(Cli, BenchTableIsReproducibleWithTheSameSeed) {
   EXPECT_TRUE(r0["crlb_px"].is_number());
   EXPECT_NE(a.out.find("| detector | condition |"), std::string::npos);
   // real frames have no truth: rmse and crlb are null
-  Result real = Cli(std::string("bench --dataset '") + BEAMGUIDE_SHARED_DIR +
+  Result real = Cli(std::string("bench --dataset '") + BEAMGUIDE_SAMPLES_DIR +
                     "/realdata/fokuspokus-real2' --detectors cog,blob --no-plots --quiet --json --out '" + dir + "/real'");
   ASSERT_EQ(real.code, 0) << real.err;
   const auto jr = nlohmann::json::parse(real.out);

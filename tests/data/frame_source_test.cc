@@ -1,5 +1,5 @@
 // Readers: every bad-input case names its file and line (or is skipped), image
-// folders, globs, videos and the real frames in ../shared/realdata.
+// folders, globs, videos and the real frames in data/samples/realdata.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -9,9 +9,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/errors.h"
-#include "data/dataset_writer.h"
-#include "data/frame_source.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/data/frame_source.h"
 #include "tests/data/test_frames.h"
 
 namespace beamguide::data {
@@ -224,7 +224,7 @@ TEST(Video, ReadsFramesAsGrey) {
 }
 
 TEST(RealData, FokuspokusFolderAsShipped) {
-  auto src = OpenFrameSource(std::string(BEAMGUIDE_SHARED_DIR) + "/realdata/fokuspokus-real1");
+  auto src = OpenFrameSource(std::string(BEAMGUIDE_SAMPLES_DIR) + "/realdata/fokuspokus-real1");
   const auto all = ReadAll(*src);
   ASSERT_EQ(all.size(), 25u);  // z = 0 .. 12 mm in 0.5 mm steps
   EXPECT_EQ(all[0].frame.image.cols, 260);

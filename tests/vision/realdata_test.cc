@@ -1,4 +1,4 @@
-// Real camera frames from ../shared/realdata (no sub-pixel truth, DESIGN.md
+// Real camera frames from data/samples/realdata (no sub-pixel truth, DESIGN.md
 // section 8): nothing crashes on any file with any detector, default or scaled
 // configuration; and the detectors that claim a spot find the same spot, their
 // centres agreeing with each other and with an ISO 11146 second-moment centroid.
@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "vision/spot_detector.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::vision {
 namespace {
@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 std::vector<fs::path> AllFiles() {
   std::vector<fs::path> out;
-  const fs::path root = fs::path(BEAMGUIDE_SHARED_DIR) / "realdata";
+  const fs::path root = fs::path(BEAMGUIDE_SAMPLES_DIR) / "realdata";
   if (!fs::exists(root)) return out;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
     if (e.path().extension() == ".png") out.push_back(e.path());
@@ -109,7 +109,7 @@ YAML::Node Scaled(const std::string& name, double s) {
 
 TEST(RealData, NothingCrashes) {
   const auto files = AllFiles();
-  ASSERT_GE(files.size(), 50u) << "realdata missing under " << BEAMGUIDE_SHARED_DIR;
+  ASSERT_GE(files.size(), 50u) << "realdata missing under " << BEAMGUIDE_SAMPLES_DIR;
   const CameraModel camera{CameraModel::Params{}};
   for (const fs::path& p : files) {
     const ImageFrame f = Load(p);
