@@ -9,11 +9,23 @@ else()
   set(_werror_default OFF)
 endif()
 option(BEAMGUIDE_WERROR "Treat warnings in beamguide's own code as errors" ${_werror_default})
-option(BEAMGUIDE_BUILD_TESTS "Build the gtest suite" ON)
-option(BEAMGUIDE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Tests, benchmarks and the build type are the top-level project's business:
+# under add_subdirectory / FetchContent they default off and nothing is forced.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(_beamguide_top_level ON)
+else()
+  set(_beamguide_top_level OFF)
+endif()
+option(BEAMGUIDE_BUILD_TESTS "Build the gtest suite" ${_beamguide_top_level})
+option(BEAMGUIDE_BUILD_BENCH "Build the Google Benchmark programs" ${_beamguide_top_level})
+option(BEAMGUIDE_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(_beamguide_top_level AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+include(GNUInstallDirs)
+if(BEAMGUIDE_BUILD_TESTS)
+  enable_testing()  # before any folder adds a test (python/ does)
 endif()
 
 # Dependencies (DESIGN.md section 6) -----------------------------------------
@@ -60,12 +72,49 @@ if(BEAMGUIDE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# beamguide_module(NAME SOURCES... [LINK libs...]): one library per folder.
-function(beamguide_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;LINK" ${ARGN})
-  add_library(${name} STATIC ${M_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PUBLIC ${M_LINK} PRIVATE beamguide_warnings)
+# Libraries are shared: what a library links PRIVATE (ViSP, Bullet, most of
+# OpenCV) then stays out of its users' link line, and the Python module and
+# run-time plugins load the same code the tool runs. Every library lands in
+# <build>/lib, beside <build>/share/beamguide, as in the install tree, so the
+# code finds its scripts and scenarios the same way in both (common/share_dir.h).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Headers are spelled <beamguide/MODULE/file.h> in the sources and the install
+# tree alike. The source folders stay at the top level; the build tree gets
+# include/beamguide/MODULE as a symbolic link to each folder, so the same
+# spelling resolves there and no generic "common/" reaches a user's path.
+set(BEAMGUIDE_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${BEAMGUIDE_BUILD_INCLUDE_DIR}/beamguide)
+foreach(top common control guidance vision sim data)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${top} ${BEAMGUIDE_BUILD_INCLUDE_DIR}/beamguide/${top} SYMBOLIC)
+endforeach()
+
+# What the tool and the libraries read at run time: <prefix>/share/beamguide
+# installed, the same layout of links in the build tree.
+set(BEAMGUIDE_BUILD_SHARE_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/beamguide)
+file(MAKE_DIRECTORY ${BEAMGUIDE_BUILD_SHARE_DIR})
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts ${BEAMGUIDE_BUILD_SHARE_DIR}/scripts SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/loop/scenarios ${BEAMGUIDE_BUILD_SHARE_DIR}/scenarios SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/optics/examples ${BEAMGUIDE_BUILD_SHARE_DIR}/optics SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/samples ${BEAMGUIDE_BUILD_SHARE_DIR}/samples SYMBOLIC)
+
+# beamguide_module(NAME EXPORT_NAME SOURCES... [PUBLIC libs...] [PRIVATE libs...]):
+# one library per folder, exported as beamguide::EXPORT_NAME. PUBLIC is only
+# what the folder's headers include.
+set(BEAMGUIDE_EXPORTED_TARGETS "" CACHE INTERNAL "")
+function(beamguide_module name export_name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${name} SHARED ${M_SOURCES})
+  add_library(beamguide::${export_name} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name}
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${BEAMGUIDE_BUILD_INCLUDE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE} beamguide_warnings)
+  set(BEAMGUIDE_EXPORTED_TARGETS ${BEAMGUIDE_EXPORTED_TARGETS} ${name} CACHE INTERNAL "")
 endfunction()
 
 # Modules: each folder owns its CMakeLists.txt (DESIGN.md section 2).
@@ -80,9 +129,12 @@ foreach(m ${BEAMGUIDE_MODULES})
 endforeach()
 
 add_subdirectory(apps)
+if(BEAMGUIDE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)
 
 if(BEAMGUIDE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(BEAMGUIDE_BUILD_BENCH)

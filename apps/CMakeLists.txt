@@ -3,13 +3,13 @@
 file(GLOB BEAMGUIDE_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
 add_executable(beamguide main.cc ${BEAMGUIDE_COMMAND_SOURCES})
 target_include_directories(beamguide PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(beamguide PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json beamguide_warnings)
+# `info` prints the ViSP version from its header: the tool, not the libraries'
+# users, needs ViSP's include path.
+target_link_libraries(beamguide PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json visp_core ${OpenCV_LIBS}
+                      beamguide_warnings)
 foreach(lib beamguide_common beamguide_control beamguide_guidance beamguide_vision
             beamguide_sim_arm beamguide_sim_optics beamguide_sim_loop beamguide_data)
   if(TARGET ${lib})
     target_link_libraries(beamguide PRIVATE ${lib})
   endif()
 endforeach()
-target_compile_definitions(beamguide PRIVATE
-  BEAMGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  BEAMGUIDE_PYTHON="${BEAMGUIDE_PYTHON}")

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "apps/command.h"
-#include "common/config_reader.h"
-#include "sim/arm/arm_inspect.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/sim/arm/arm_inspect.h"
 
 namespace beamguide::apps {
 namespace {

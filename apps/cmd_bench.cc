@@ -22,14 +22,15 @@
 
 #include "apps/command.h"
 #include "apps/sweep.h"
-#include "common/atomic_file.h"
-#include "common/shell_quote.h"
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "data/bench_runner.h"
-#include "data/csv.h"
-#include "data/frame_source.h"
-#include "vision/spot_detector.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/share_dir.h"
+#include "beamguide/common/shell_quote.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/bench_runner.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/frame_source.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::apps {
 
@@ -52,15 +53,6 @@ struct BenchArgs {
   bool quiet = false;
   bool exact_crlb = false;
 };
-
-std::string ResolveInput(const std::string& path) {
-  std::error_code ec;
-  const fs::path p(path);
-  if (p.is_absolute() || fs::exists(p, ec)) return path;
-  const fs::path from_root = fs::path(BEAMGUIDE_SOURCE_DIR) / p;
-  if (fs::exists(from_root, ec) || fs::exists(from_root.parent_path(), ec)) return from_root.string();
-  return path;
-}
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
@@ -117,7 +109,7 @@ int RunBenchCommand(const BenchArgs& args) {
   if (!args.dataset.empty()) {
     data::ReadOptions read;
     read.skip_bad_frames = args.skip_bad_frames;
-    auto src = data::OpenFrameSource(ResolveInput(args.dataset), read);
+    auto src = data::OpenFrameSource(args.dataset, read);
     manifest = src->info().manifest;
     if (!args.quiet) std::cerr << "bench: reading " << src->info().path << "\n";
     frames = data::ReadAll(*src);
@@ -187,14 +179,7 @@ int RunBenchCommand(const BenchArgs& args) {
 
   // plots (a missing matplotlib is a warning, not a failure)
   if (!args.no_plots) {
-    const std::string python = BEAMGUIDE_PYTHON;
-    const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_bench.py";
-    if (python.empty() || !fs::exists(script, ec)) {
-      std::cerr << "beamguide: warning: no python or " << script << ": plots skipped\n";
-    } else {
-      const std::string cmd = ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(out.string()) + " 1>&2";
-      if (std::system(cmd.c_str()) != 0) std::cerr << "beamguide: warning: plotting failed: " << cmd << "\n";
-    }
+    RunShareScript("plot_bench.py", ShellQuote(out.string()) + " 1>&2");
   }
   if (args.json) {
     std::cout << j.dump(2) << "\n";

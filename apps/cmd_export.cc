@@ -12,10 +12,10 @@
 #include <iostream>
 
 #include "apps/command.h"
-#include "common/errors.h"
-#include "data/dataset_writer.h"
-#include "data/frame_source.h"
-#include "data/prefetch_source.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/data/frame_source.h"
+#include "beamguide/data/prefetch_source.h"
 
 namespace beamguide::apps {
 namespace {

@@ -10,10 +10,10 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "common/atomic_file.h"
-#include "sim/loop/identify.h"
-#include "sim/loop/run_folder.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/sim/loop/identify.h"
+#include "beamguide/sim/loop/run_folder.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::apps {
 namespace {

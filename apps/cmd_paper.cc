@@ -12,16 +12,17 @@
 #include <thread>
 
 #include "apps/command.h"
-#include "common/atomic_file.h"
-#include "common/shell_quote.h"
-#include "sim/loop/paper.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/share_dir.h"
+#include "beamguide/common/shell_quote.h"
+#include "beamguide/sim/loop/paper.h"
 
 namespace beamguide::apps {
 namespace {
 
 struct PaperOptions {
   std::string out;
-  std::string scenarios = std::string(BEAMGUIDE_SOURCE_DIR) + "/sim/loop/scenarios";
+  std::string scenarios = SharePath("scenarios");
   int threads = 0;
   bool no_plots = false;
 };
@@ -45,10 +46,7 @@ int RunPaperCommand(const PaperOptions& o) {
   WriteFileAtomic(o.out + "/summary.json", sim::PaperSummaryJson(runs, rtf));
   WriteFileAtomic(o.out + "/report.md", sim::PaperReportMarkdown(runs, rtf, wall));
   if (!o.no_plots) {
-    const std::string cmd = ShellQuote(BEAMGUIDE_PYTHON) + " " +
-                            ShellQuote(std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/plot_paper.py") + " " +
-                            ShellQuote(o.out);
-    if (std::string(BEAMGUIDE_PYTHON).empty() || std::system(cmd.c_str()) != 0) {
+    if (!RunShareScript("plot_paper.py", ShellQuote(o.out))) {
       std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
     }
   }

@@ -34,11 +34,11 @@
 
 #include "apps/command.h"
 #include "apps/sweep.h"
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "common/rng.h"
-#include "data/dataset_writer.h"
-#include "sim/optics/camera_renderer.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/sim/optics/camera_renderer.h"
 
 namespace beamguide::apps {
 

@@ -21,14 +21,14 @@
 #include <vector>
 
 #include "apps/command.h"
-#include "common/atomic_file.h"
-#include "common/config_reader.h"
-#include "common/rng.h"
-#include "guidance/beam_manipulator.h"
-#include "guidance/path_program.h"
-#include "sim/optics/beam_hit.h"
-#include "sim/optics/camera_renderer.h"
-#include "sim/optics/electrode_renderers.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/guidance/beam_manipulator.h"
+#include "beamguide/guidance/path_program.h"
+#include "beamguide/sim/optics/beam_hit.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/sim/optics/electrode_renderers.h"
 
 namespace beamguide::apps {
 namespace {

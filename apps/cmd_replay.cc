@@ -19,17 +19,17 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
-#include "common/atomic_file.h"
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "control/encoder.h"
-#include "control/endpoint_follower.h"
-#include "data/bench_runner.h"
-#include "data/csv.h"
-#include "data/frame_source.h"
-#include "data/prefetch_source.h"
-#include "vision/accuracy_stats.h"
-#include "vision/spot_detector.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/endpoint_follower.h"
+#include "beamguide/data/bench_runner.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/frame_source.h"
+#include "beamguide/data/prefetch_source.h"
+#include "beamguide/vision/accuracy_stats.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::apps {
 namespace {
@@ -112,25 +112,12 @@ class FollowerLog {
   std::FILE* file_ = nullptr;
 };
 
-// A relative path that does not exist from here is also tried from the repo root.
-std::string ResolveInput(const std::string& path) {
-  std::error_code ec;
-  const fs::path p(path);
-  if (p.is_absolute() || fs::exists(p, ec)) return path;
-  const fs::path from_root = fs::path(BEAMGUIDE_SOURCE_DIR) / p;
-  const fs::path parent = from_root.parent_path();
-  if (fs::exists(from_root, ec) || (path.find_first_of("*?[") != std::string::npos && fs::exists(parent, ec))) {
-    return from_root.string();
-  }
-  return path;
-}
-
 int RunReplay(const ReplayArgs& args) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   // source, camera, detector
   data::ReadOptions read;
   read.skip_bad_frames = args.skip_bad_frames;
-  auto source = data::Prefetch(data::OpenFrameSource(ResolveInput(args.source), read), 32);
+  auto source = data::Prefetch(data::OpenFrameSource(args.source, read), 32);
   const data::SourceInfo info = source->info();
   vision::CameraModel::Params cam = info.manifest.camera;
   if (!args.camera.empty()) {

@@ -10,16 +10,16 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "common/atomic_file.h"
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "data/csv.h"
-#include "data/dataset_writer.h"
-#include "sim/optics/camera_renderer.h"
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/run_folder.h"
-#include "sim/loop/run_metrics.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/run_folder.h"
+#include "beamguide/sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::apps {
 namespace {

@@ -6,7 +6,8 @@
 #include <iostream>
 
 #include "apps/command.h"
-#include "common/revision.h"
+#include "beamguide/common/revision.h"
+#include "beamguide/common/share_dir.h"
 
 namespace beamguide::apps {
 namespace {
@@ -16,7 +17,7 @@ const CommandRegistrar kInfo("info", "Print the build's version and library vers
     std::cout << "beamguide " << BuildVersion() << " (revision " << BuildRevision() << ")\n"
               << "OpenCV " << CV_VERSION << "\n"
               << "ViSP " << VISP_VERSION_MAJOR << "." << VISP_VERSION_MINOR << "." << VISP_VERSION_PATCH << "\n"
-              << "source " << BEAMGUIDE_SOURCE_DIR << "\n";
+              << "share " << ShareDir() << "\n";
     return 0;
   };
 });

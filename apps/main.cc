@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::apps {
 std::vector<CommandInfo>& CommandRegistry() {

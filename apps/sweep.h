@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "data/dataset.h"
-#include "data/frame_source.h"
+#include "beamguide/data/dataset.h"
+#include "beamguide/data/frame_source.h"
 
 namespace beamguide::apps {
 

@@ -7,7 +7,7 @@ foreach(src ${BEAMGUIDE_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE BEAMGUIDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE benchmark::benchmark benchmark::benchmark_main beamguide_warnings)
+  target_link_libraries(${name} PRIVATE benchmark::benchmark benchmark::benchmark_main ${OpenCV_LIBS} beamguide_warnings)
   foreach(lib beamguide_common beamguide_control beamguide_guidance beamguide_vision
               beamguide_sim_arm beamguide_sim_optics beamguide_sim_loop beamguide_data)
     if(TARGET ${lib})

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "sim/arm/arm_plant.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 namespace {
 

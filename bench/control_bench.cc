@@ -3,8 +3,8 @@
 // was 0.8 ms on an LSI-11.
 #include <benchmark/benchmark.h>
 
-#include "control/endpoint_follower.h"
-#include "control/joint_feedback.h"
+#include "beamguide/control/endpoint_follower.h"
+#include "beamguide/control/joint_feedback.h"
 
 namespace {
 

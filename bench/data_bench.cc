@@ -9,13 +9,13 @@
 
 #include <filesystem>
 
-#include "common/rng.h"
-#include "data/bench_runner.h"
-#include "data/dataset_writer.h"
-#include "data/frame_source.h"
-#include "data/prefetch_source.h"
-#include "sim/optics/camera_renderer.h"
-#include "vision/spot_detector.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/data/bench_runner.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/data/frame_source.h"
+#include "beamguide/data/prefetch_source.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace {
 

@@ -2,8 +2,8 @@
 // once per control cycle (0.8 ms) in the loop.
 #include <benchmark/benchmark.h>
 
-#include "guidance/beam_manipulator.h"
-#include "guidance/path_program.h"
+#include "beamguide/guidance/beam_manipulator.h"
+#include "beamguide/guidance/path_program.h"
 
 namespace {
 

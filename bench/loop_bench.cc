@@ -3,8 +3,8 @@
 // at least 10x faster than real time on one core). Counters give the split.
 #include <benchmark/benchmark.h>
 
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace {
 

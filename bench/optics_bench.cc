@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "sim/optics/camera_renderer.h"
-#include "sim/optics/electrode_renderers.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/sim/optics/electrode_renderers.h"
 
 namespace {
 

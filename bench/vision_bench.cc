@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "common/rng.h"
+#include "beamguide/common/rng.h"
 #include "tests/vision/synthetic_spot.h"
-#include "vision/gauss_mle.h"
-#include "vision/spot_detector.h"
+#include "beamguide/vision/gauss_mle.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace bv = beamguide::vision;
 

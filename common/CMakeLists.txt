@@ -1,6 +1,7 @@
-beamguide_module(beamguide_common
-  SOURCES atomic_file.cc config_reader.cc revision.cc
-  LINK yaml-cpp)
+beamguide_module(beamguide_common common
+  SOURCES atomic_file.cc config_reader.cc revision.cc share_dir.cc
+  PUBLIC yaml-cpp
+  PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(beamguide_common PUBLIC BEAMGUIDE_VERSION="${PROJECT_VERSION}")
 # the git revision, refreshed at every build (common/revision.cmake)
 set(BEAMGUIDE_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/beamguide_revision.h)
@@ -11,3 +12,5 @@ add_custom_target(beamguide_revision
   COMMENT "beamguide: git revision")
 add_dependencies(beamguide_common beamguide_revision)
 target_include_directories(beamguide_common PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# the interpreter that draws the plots (Debian's python3 with matplotlib)
+target_compile_definitions(beamguide_common PRIVATE BEAMGUIDE_PYTHON="${BEAMGUIDE_PYTHON}")

@@ -1,10 +1,10 @@
-#include "common/atomic_file.h"
+#include "beamguide/common/atomic_file.h"
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide {
 

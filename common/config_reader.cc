@@ -1,4 +1,4 @@
-#include "common/config_reader.h"
+#include "beamguide/common/config_reader.h"
 
 #include <cmath>
 #include <cstdio>

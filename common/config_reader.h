@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide {
 

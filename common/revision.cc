@@ -1,4 +1,4 @@
-#include "common/revision.h"
+#include "beamguide/common/revision.h"
 
 #include "beamguide_revision.h"  // generated into the build tree
 

@@ -1,4 +1,4 @@
-#include "control/damped_inverse.h"
+#include "beamguide/control/damped_inverse.h"
 
 #include <Eigen/LU>
 #include <cmath>

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::control {
 

@@ -1,4 +1,4 @@
-#include "control/endpoint_follower.h"
+#include "beamguide/control/endpoint_follower.h"
 
 #include <algorithm>
 #include <cmath>

@@ -47,12 +47,12 @@
 #include <Eigen/Core>
 #include <complex>
 #include <cstdint>
-#include "control/biquad.h"
-#include "control/damped_inverse.h"
-#include "control/encoder.h"
-#include "control/joint_limits.h"
-#include "control/kinematics.h"
-#include "control/trig_table.h"
+#include "beamguide/control/biquad.h"
+#include "beamguide/control/damped_inverse.h"
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/joint_limits.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/control/trig_table.h"
 
 namespace beamguide::control {
 

@@ -1,4 +1,4 @@
-#include "control/joint_feedback.h"
+#include "beamguide/control/joint_feedback.h"
 
 #include <algorithm>
 #include <cmath>

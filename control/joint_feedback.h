@@ -12,9 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "control/damped_inverse.h"
-#include "control/joint_limits.h"
-#include "control/kinematics.h"
+#include "beamguide/control/damped_inverse.h"
+#include "beamguide/control/joint_limits.h"
+#include "beamguide/control/kinematics.h"
 
 namespace beamguide::control {
 

@@ -1,4 +1,4 @@
-#include "control/joint_limits.h"
+#include "beamguide/control/joint_limits.h"
 
 #include <algorithm>
 #include <cmath>

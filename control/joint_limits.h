@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::control {
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::control {
 

@@ -1,4 +1,4 @@
-#include "control/theta1_estimator.h"
+#include "beamguide/control/theta1_estimator.h"
 
 #include <cmath>
 

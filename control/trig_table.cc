@@ -1,9 +1,9 @@
-#include "control/trig_table.h"
+#include "beamguide/control/trig_table.h"
 
 #include <cmath>
 #include <string>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::control {
 

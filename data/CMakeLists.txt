@@ -1,5 +1,6 @@
 # data/: dataset format, writer and frame readers (DESIGN.md section 2: vision
 # value types and OpenCV only; never sim/).
-beamguide_module(beamguide_data
+beamguide_module(beamguide_data data
   SOURCES dataset.cc csv.cc raw_frames.cc dataset_writer.cc frame_source.cc prefetch_source.cc bench_runner.cc
-  LINK beamguide_common beamguide_vision ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+  PUBLIC beamguide_common beamguide_vision opencv_core yaml-cpp
+  PRIVATE ${OpenCV_LIBS} Threads::Threads)

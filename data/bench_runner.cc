@@ -1,4 +1,4 @@
-#include "data/bench_runner.h"
+#include "beamguide/data/bench_runner.h"
 
 #include <algorithm>
 #include <atomic>
@@ -9,11 +9,11 @@
 #include <sstream>
 #include <thread>
 
-#include "common/errors.h"
-#include "data/csv.h"
-#include "vision/accuracy_stats.h"
-#include "vision/crlb.h"
-#include "vision/spot_detector.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/vision/accuracy_stats.h"
+#include "beamguide/vision/crlb.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::data {
 

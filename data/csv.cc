@@ -1,4 +1,4 @@
-#include "data/csv.h"
+#include "beamguide/data/csv.h"
 
 #include <cerrno>
 #include <charconv>

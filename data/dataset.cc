@@ -1,11 +1,11 @@
-#include "data/dataset.h"
+#include "beamguide/data/dataset.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <set>
 
-#include "common/config_reader.h"
-#include "common/errors.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::data {
 

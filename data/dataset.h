@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "vision/camera_model.h"
+#include "beamguide/vision/camera_model.h"
 
 namespace beamguide::data {
 

@@ -1,13 +1,13 @@
-#include "data/dataset_writer.h"
+#include "beamguide/data/dataset_writer.h"
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
 #include <filesystem>
 
-#include "common/atomic_file.h"
-#include "common/errors.h"
-#include "data/csv.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
 
 namespace beamguide::data {
 

@@ -37,9 +37,9 @@
 #include <thread>
 #include <vector>
 
-#include "data/dataset.h"
-#include "data/raw_frames.h"
-#include "vision/image_frame.h"
+#include "beamguide/data/dataset.h"
+#include "beamguide/data/raw_frames.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::data {
 

@@ -1,4 +1,4 @@
-#include "data/frame_source.h"
+#include "beamguide/data/frame_source.h"
 
 #include <fnmatch.h>
 
@@ -15,9 +15,9 @@
 #include <map>
 #include <sstream>
 
-#include "common/errors.h"
-#include "data/csv.h"
-#include "data/raw_frames.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/raw_frames.h"
 
 namespace beamguide::data {
 

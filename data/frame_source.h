@@ -3,7 +3,7 @@
 // and a video file (OpenCV VideoCapture).
 //
 //   data::ReadOptions opt;  opt.skip_bad_frames = true;
-//   auto source = data::OpenFrameSource("../shared/realdata/fokuspokus-real1", opt);
+//   auto source = data::OpenFrameSource("data/samples/realdata/fokuspokus-real1", opt);
 //   data::FrameRecord rec;
 //   while (source->Next(rec)) detector.Detect(rec.frame);
 //
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "data/dataset.h"
-#include "vision/image_frame.h"
+#include "beamguide/data/dataset.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::data {
 

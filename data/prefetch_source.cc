@@ -1,4 +1,4 @@
-#include "data/prefetch_source.h"
+#include "beamguide/data/prefetch_source.h"
 
 namespace beamguide::data {
 

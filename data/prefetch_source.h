@@ -15,7 +15,7 @@
 #include <mutex>
 #include <thread>
 
-#include "data/frame_source.h"
+#include "beamguide/data/frame_source.h"
 
 namespace beamguide::data {
 

@@ -1,4 +1,4 @@
-#include "data/raw_frames.h"
+#include "beamguide/data/raw_frames.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::data {
 

@@ -1,3 +1,3 @@
-beamguide_module(beamguide_guidance
+beamguide_module(beamguide_guidance guidance
   SOURCES path_program.cc beam_manipulator.cc
-  LINK beamguide_common Eigen3::Eigen)
+  PUBLIC beamguide_common Eigen3::Eigen yaml-cpp)

@@ -1,9 +1,9 @@
-#include "guidance/beam_manipulator.h"
+#include "beamguide/guidance/beam_manipulator.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "guidance/path_program.h"
+#include "beamguide/guidance/path_program.h"
 
 namespace beamguide::guidance {
 

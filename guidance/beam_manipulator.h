@@ -21,7 +21,7 @@
 #include <array>
 #include <string>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::guidance {
 

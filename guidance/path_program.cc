@@ -1,4 +1,4 @@
-#include "guidance/path_program.h"
+#include "beamguide/guidance/path_program.h"
 
 #include <algorithm>
 #include <array>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <optional>
 
-#include "common/config_reader.h"
-#include "common/errors.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::guidance {
 

@@ -1,5 +1,8 @@
-beamguide_module(beamguide_vision
+# Public headers need OpenCV's core only; ViSP and the other OpenCV modules
+# stay inside the library.
+beamguide_module(beamguide_vision vision
   SOURCES camera_model.cc spot_measurement.cc detector_common.cc spot_detector.cc
           cog_detectors.cc window_recentring.cc fit_detectors.cc gauss_mle.cc vpdot2_detector.cc
           electrode_detector.cc crlb.cc accuracy_stats.cc
-  LINK beamguide_common ${OpenCV_LIBS} visp_core visp_blob Eigen3::Eigen yaml-cpp)
+  PUBLIC beamguide_common opencv_core Eigen3::Eigen yaml-cpp
+  PRIVATE ${OpenCV_LIBS} visp_core visp_blob)

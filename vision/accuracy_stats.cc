@@ -1,10 +1,10 @@
-#include "vision/accuracy_stats.h"
+#include "beamguide/vision/accuracy_stats.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::vision {
 

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <string>
 
-#include "vision/image_frame.h"
-#include "vision/spot_measurement.h"
+#include "beamguide/vision/image_frame.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/camera_model.h"
+#include "beamguide/vision/camera_model.h"
 
 #include <visp3/core/vpCameraParameters.h>
 #include <visp3/core/vpMeterPixelConversion.h>

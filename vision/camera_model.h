@@ -6,7 +6,7 @@
 // sits on the detector origin (the tool frame's tip point, DESIGN.md section 4).
 #pragma once
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::vision {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
-#include "vision/detector_common.h"
-#include "vision/detectors.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/detector_common.h"
+#include "beamguide/vision/detectors.h"
 
 namespace beamguide::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/crlb.h"
+#include "beamguide/vision/crlb.h"
 
 #include <Eigen/Dense>
 
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::vision {
 

@@ -1,11 +1,11 @@
-#include "vision/detector_common.h"
+#include "beamguide/vision/detector_common.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::vision {
 

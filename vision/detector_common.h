@@ -8,10 +8,10 @@
 
 #include <vector>
 
-#include "vision/camera_model.h"
-#include "vision/detectors.h"
-#include "vision/image_frame.h"
-#include "vision/spot_measurement.h"
+#include "beamguide/vision/camera_model.h"
+#include "beamguide/vision/detectors.h"
+#include "beamguide/vision/image_frame.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::vision::detail {
 

@@ -25,7 +25,7 @@
 
 #include <string>
 
-#include "vision/spot_detector.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::vision {
 

@@ -1,12 +1,12 @@
-#include "vision/electrode_detector.h"
+#include "beamguide/vision/electrode_detector.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "common/config_reader.h"
-#include "common/errors.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::vision {
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "vision/electrode_sample.h"
-#include "vision/spot_measurement.h"
+#include "beamguide/vision/electrode_sample.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace YAML {
 class Node;

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
-#include "vision/detector_common.h"
-#include "vision/detectors.h"
-#include "vision/gauss_mle.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/detector_common.h"
+#include "beamguide/vision/detectors.h"
+#include "beamguide/vision/gauss_mle.h"
 
 namespace beamguide::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/gauss_mle.h"
+#include "beamguide/vision/gauss_mle.h"
 
 #include <Eigen/Dense>
 

@@ -1,13 +1,13 @@
-#include "vision/spot_detector.h"
+#include "beamguide/vision/spot_detector.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
 #include <utility>
 
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "vision/detectors.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/detectors.h"
 
 namespace beamguide::vision {
 

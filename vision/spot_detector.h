@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "vision/camera_model.h"
-#include "vision/image_frame.h"
-#include "vision/spot_measurement.h"
+#include "beamguide/vision/camera_model.h"
+#include "beamguide/vision/image_frame.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace YAML {
 class Node;

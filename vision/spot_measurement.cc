@@ -1,4 +1,4 @@
-#include "vision/spot_measurement.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::vision {
 

@@ -10,9 +10,9 @@
 #include <memory>
 #include <string>
 
-#include "common/errors.h"
-#include "vision/detector_common.h"
-#include "vision/detectors.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/detector_common.h"
+#include "beamguide/vision/detectors.h"
 
 namespace beamguide::vision {
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
-#include "vision/detector_common.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/detector_common.h"
 
 namespace beamguide::vision {
 

@@ -1,4 +1,4 @@
-#include "sim/arm/arm_inspect.h"
+#include "beamguide/sim/arm/arm_inspect.h"
 
 #include <chrono>
 #include <cmath>

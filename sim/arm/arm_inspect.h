@@ -12,7 +12,7 @@
 // - speed: wall-clock time of the free (servo-holding) plant per simulated ms.
 #pragma once
 
-#include "sim/arm/arm_plant.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 namespace beamguide::sim {
 

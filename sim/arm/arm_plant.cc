@@ -1,4 +1,4 @@
-#include "sim/arm/arm_plant.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "sim/arm/planar_chain.h"
+#include "beamguide/sim/arm/planar_chain.h"
 
 namespace beamguide::sim {
 

@@ -66,8 +66,8 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
-#include "control/encoder.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/control/encoder.h"
 
 namespace beamguide::sim {
 

@@ -1,4 +1,4 @@
-#include "sim/arm/planar_chain.h"
+#include "beamguide/sim/arm/planar_chain.h"
 
 #include <cmath>
 

@@ -1,17 +1,17 @@
-#include "sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/closed_loop.h"
 
 #include <chrono>
 #include <cmath>
 #include <memory>
 
-#include "common/config_reader.h"
-#include "control/encoder.h"
-#include "control/joint_feedback.h"
-#include "control/kinematics.h"
-#include "control/theta1_estimator.h"
-#include "guidance/beam_manipulator.h"
-#include "guidance/path_program.h"
-#include "sim/arm/arm_plant.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/joint_feedback.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/control/theta1_estimator.h"
+#include "beamguide/guidance/beam_manipulator.h"
+#include "beamguide/guidance/path_program.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 namespace beamguide::sim {
 

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "control/supervisor.h"
-#include "sim/loop/scenario.h"
-#include "sim/loop/sensor_chain.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/sim/loop/scenario.h"
+#include "beamguide/sim/loop/sensor_chain.h"
 
 namespace beamguide::sim {
 

@@ -1,4 +1,4 @@
-#include "sim/loop/identify.h"
+#include "beamguide/sim/loop/identify.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -7,16 +7,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "common/atomic_file.h"
-#include "common/config_reader.h"
-#include "common/errors.h"
-#include "common/revision.h"
-#include "control/encoder.h"
-#include "control/endpoint_follower.h"
-#include "control/kinematics.h"
-#include "sim/arm/arm_plant.h"
-#include "sim/optics/camera_renderer.h"
-#include "sim/loop/json_number.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/revision.h"
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/endpoint_follower.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/sim/arm/arm_plant.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/sim/loop/json_number.h"
 
 namespace beamguide::sim {
 namespace {

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/loop/scenario.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::sim {
 

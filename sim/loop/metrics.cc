@@ -1,4 +1,4 @@
-#include "sim/loop/metrics.h"
+#include "beamguide/sim/loop/metrics.h"
 
 #include <cmath>
 #include <limits>

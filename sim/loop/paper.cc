@@ -1,4 +1,4 @@
-#include "sim/loop/paper.h"
+#include "beamguide/sim/loop/paper.h"
 
 #include <nlohmann/json.hpp>
 
@@ -12,13 +12,13 @@
 #include <sstream>
 #include <thread>
 
-#include "common/errors.h"
-#include "common/revision.h"
-#include "control/kinematics.h"
-#include "guidance/path_program.h"
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/json_number.h"
-#include "sim/loop/run_folder.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/revision.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/guidance/path_program.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/json_number.h"
+#include "beamguide/sim/loop/run_folder.h"
 
 namespace beamguide::sim {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/loop/run_metrics.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::sim {
 

@@ -1,4 +1,4 @@
-#include "sim/loop/run_folder.h"
+#include "beamguide/sim/loop/run_folder.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,13 +9,14 @@
 #include <iostream>
 #include <sstream>
 
-#include "common/atomic_file.h"
-#include "common/revision.h"
-#include "common/shell_quote.h"
-#include "common/errors.h"
-#include "control/supervisor.h"
-#include "vision/spot_measurement.h"
-#include "sim/loop/json_number.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/revision.h"
+#include "beamguide/common/share_dir.h"
+#include "beamguide/common/shell_quote.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/vision/spot_measurement.h"
+#include "beamguide/sim/loop/json_number.h"
 
 namespace beamguide::sim {
 
@@ -31,6 +32,8 @@ std::string Num(double x) {
 std::string ModeName(int mode) {
   return mode < 0 ? "joint" : control::ToString(static_cast<control::SupervisorMode>(mode));
 }
+
+}  // namespace
 
 std::string TimeSeriesCsv(const RunResult& r) {
   std::ostringstream out;
@@ -57,9 +60,6 @@ std::string EventsCsv(const RunResult& r) {
   for (const auto& e : r.events) out << Num(e.time_s) << ',' << e.kind << ",\"" << e.detail << "\"\n";
   return out.str();
 }
-
-
-}  // namespace
 
 std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics& m) {
   nlohmann::json j;
@@ -108,18 +108,7 @@ void WriteRunFolder(const std::string& dir, const Scenario& s, const RunResult& 
 bool PlotRunFolder(const std::string& dir) { return RunPlotScript("plot_run.py", dir); }
 
 bool RunPlotScript(const std::string& script_name, const std::string& dir) {
-  const std::string python = BEAMGUIDE_PYTHON;
-  const std::string script = std::string(BEAMGUIDE_SOURCE_DIR) + "/scripts/" + script_name;
-  if (python.empty() || !std::filesystem::exists(script)) {
-    std::cerr << "beamguide: plots skipped (no python with matplotlib, or " << script << " missing)\n";
-    return false;
-  }
-  const std::string cmd = ShellQuote(python) + " " + ShellQuote(script) + " " + ShellQuote(dir);
-  if (std::system(cmd.c_str()) != 0) {
-    std::cerr << "beamguide: plotting " << dir << " failed\n";
-    return false;
-  }
-  return true;
+  return RunShareScript(script_name, ShellQuote(dir));
 }
 
 }  // namespace beamguide::sim

@@ -5,14 +5,18 @@
 
 #include <string>
 
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/run_metrics.h"
 
 namespace beamguide::sim {
 
 // Writes the folder (created if needed). Throws InputError naming a file it cannot write.
 void WriteRunFolder(const std::string& dir, const Scenario& scenario, const RunResult& result,
                     const RunMetrics& metrics);
+
+// timeseries.csv's and events.csv's content.
+std::string TimeSeriesCsv(const RunResult& result);
+std::string EventsCsv(const RunResult& result);
 
 // metrics.json's content.
 std::string MetricsJson(const Scenario& scenario, const RunResult& result, const RunMetrics& metrics);

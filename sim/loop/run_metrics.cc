@@ -1,10 +1,10 @@
-#include "sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/run_metrics.h"
 
 #include <cmath>
 #include <limits>
 
-#include "control/supervisor.h"
-#include "sim/loop/metrics.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/sim/loop/metrics.h"
 
 namespace beamguide::sim {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/closed_loop.h"
 
 namespace beamguide::sim {
 

@@ -1,8 +1,8 @@
-#include "sim/loop/scenario.h"
+#include "beamguide/sim/loop/scenario.h"
 
 #include <set>
 
-#include "common/config_reader.h"
+#include "beamguide/common/config_reader.h"
 
 namespace beamguide::sim {
 

@@ -38,10 +38,10 @@
 #include <string>
 #include <vector>
 
-#include "control/endpoint_follower.h"
-#include "control/joint_feedback.h"
-#include "control/supervisor.h"
-#include "sim/arm/arm_plant.h"
+#include "beamguide/control/endpoint_follower.h"
+#include "beamguide/control/joint_feedback.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 namespace beamguide::sim {
 

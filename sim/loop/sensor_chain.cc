@@ -1,13 +1,13 @@
-#include "sim/loop/sensor_chain.h"
+#include "beamguide/sim/loop/sensor_chain.h"
 
 #include <chrono>
 #include <cmath>
 
-#include "common/config_reader.h"
-#include "sim/optics/camera_renderer.h"
-#include "sim/optics/electrode_renderers.h"
-#include "vision/electrode_detector.h"
-#include "vision/spot_detector.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/sim/optics/camera_renderer.h"
+#include "beamguide/sim/optics/electrode_renderers.h"
+#include "beamguide/vision/electrode_detector.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::sim {
 

@@ -13,10 +13,10 @@
 #include <memory>
 #include <string>
 
-#include "common/rng.h"
-#include "sim/optics/beam_hit.h"
-#include "vision/image_frame.h"
-#include "vision/spot_measurement.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/sim/optics/beam_hit.h"
+#include "beamguide/vision/image_frame.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::sim {
 

@@ -1,3 +1,4 @@
-beamguide_module(beamguide_sim_optics
+beamguide_module(beamguide_sim_optics sim_optics
   SOURCES beam_hit.cc fast_gauss.cc camera_renderer.cc electrode_renderers.cc
-  LINK beamguide_common beamguide_vision beamguide_guidance ${OpenCV_LIBS} Eigen3::Eigen)
+  PUBLIC beamguide_common beamguide_vision beamguide_guidance opencv_core Eigen3::Eigen
+  PRIVATE ${OpenCV_LIBS})

@@ -1,4 +1,4 @@
-#include "sim/optics/beam_hit.h"
+#include "beamguide/sim/optics/beam_hit.h"
 
 #include <algorithm>
 #include <cmath>

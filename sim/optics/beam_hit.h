@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "guidance/beam_manipulator.h"
+#include "beamguide/guidance/beam_manipulator.h"
 
 namespace beamguide::sim {
 

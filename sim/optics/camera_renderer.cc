@@ -1,9 +1,9 @@
-#include "sim/optics/camera_renderer.h"
+#include "beamguide/sim/optics/camera_renderer.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "sim/optics/fast_gauss.h"
+#include "beamguide/sim/optics/fast_gauss.h"
 
 namespace beamguide::sim {
 

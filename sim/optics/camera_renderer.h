@@ -41,11 +41,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/errors.h"
-#include "common/rng.h"
-#include "sim/optics/beam_hit.h"
-#include "vision/camera_model.h"
-#include "vision/image_frame.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/sim/optics/beam_hit.h"
+#include "beamguide/vision/camera_model.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::sim {
 

@@ -1,9 +1,9 @@
-#include "sim/optics/electrode_renderers.h"
+#include "beamguide/sim/optics/electrode_renderers.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "sim/optics/fast_gauss.h"
+#include "beamguide/sim/optics/fast_gauss.h"
 
 namespace beamguide::sim {
 

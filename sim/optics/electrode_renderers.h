@@ -23,11 +23,11 @@
 #include <array>
 #include <cstdint>
 
-#include "common/errors.h"
-#include "common/rng.h"
-#include "sim/optics/beam_hit.h"
-#include "vision/electrode_sample.h"
-#include "vision/image_frame.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/sim/optics/beam_hit.h"
+#include "beamguide/vision/electrode_sample.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::sim {
 

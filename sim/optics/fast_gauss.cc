@@ -1,4 +1,4 @@
-#include "sim/optics/fast_gauss.h"
+#include "beamguide/sim/optics/fast_gauss.h"
 
 #include <cmath>
 

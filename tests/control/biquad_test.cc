@@ -1,4 +1,4 @@
-#include "control/biquad.h"
+#include "beamguide/control/biquad.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "control/encoder.h"
+#include "beamguide/control/encoder.h"
 
 #include <gtest/gtest.h>
 

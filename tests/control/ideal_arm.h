@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "control/kinematics.h"
+#include "beamguide/control/kinematics.h"
 
 namespace beamguide::control::testing {
 

@@ -1,11 +1,11 @@
-#include "control/joint_feedback.h"
+#include "beamguide/control/joint_feedback.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "control/encoder.h"
-#include "control/theta1_estimator.h"
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/theta1_estimator.h"
 #include "ideal_arm.h"
 
 namespace beamguide::control {

@@ -1,4 +1,4 @@
-#include "control/kinematics.h"
+#include "beamguide/control/kinematics.h"
 
 #include <gtest/gtest.h>
 

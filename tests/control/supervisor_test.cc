@@ -1,4 +1,4 @@
-#include "control/supervisor.h"
+#include "beamguide/control/supervisor.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "control/trig_table.h"
+#include "beamguide/control/trig_table.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "common/errors.h"
-#include "control/encoder.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/control/encoder.h"
 
 namespace beamguide::control {
 namespace {

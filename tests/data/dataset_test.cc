@@ -18,10 +18,10 @@
 #include <cstring>
 #include <tuple>
 
-#include "common/errors.h"
-#include "data/csv.h"
-#include "data/dataset_writer.h"
-#include "data/frame_source.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
+#include "beamguide/data/dataset_writer.h"
+#include "beamguide/data/frame_source.h"
 #include "tests/data/test_frames.h"
 
 namespace beamguide::data {

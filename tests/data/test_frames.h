@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "common/rng.h"
-#include "vision/image_frame.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::data::testing {
 

@@ -1,12 +1,12 @@
-#include "guidance/beam_manipulator.h"
+#include "beamguide/guidance/beam_manipulator.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
-#include "common/config_reader.h"
-#include "guidance/path_program.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/guidance/path_program.h"
 
 namespace beamguide::guidance {
 namespace {

@@ -1,11 +1,11 @@
-#include "guidance/path_program.h"
+#include "beamguide/guidance/path_program.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
-#include "common/errors.h"
+#include "beamguide/common/errors.h"
 
 namespace beamguide::guidance {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "vision/accuracy_stats.h"
+#include "beamguide/vision/accuracy_stats.h"
 
 namespace beamguide::vision {
 namespace {

@@ -12,11 +12,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "common/errors.h"
-#include "common/rng.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
 #include "tests/vision/synthetic_spot.h"
-#include "vision/crlb.h"
-#include "vision/spot_detector.h"
+#include "beamguide/vision/crlb.h"
+#include "beamguide/vision/spot_detector.h"
 
 namespace beamguide::vision {
 namespace {

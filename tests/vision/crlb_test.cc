@@ -7,8 +7,8 @@
 
 #include <Eigen/Dense>
 
-#include "common/errors.h"
-#include "vision/crlb.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/crlb.h"
 
 namespace beamguide::vision {
 namespace {

@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "common/errors.h"
-#include "common/rng.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
 #include "tests/vision/synthetic_spot.h"
-#include "vision/accuracy_stats.h"
-#include "vision/crlb.h"
-#include "vision/detectors.h"
-#include "vision/spot_detector.h"
+#include "beamguide/vision/accuracy_stats.h"
+#include "beamguide/vision/crlb.h"
+#include "beamguide/vision/detectors.h"
+#include "beamguide/vision/spot_detector.h"
 
 #include <opencv2/core.hpp>
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "common/errors.h"
-#include "vision/electrode_detector.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/vision/electrode_detector.h"
 
 namespace beamguide::vision {
 namespace {

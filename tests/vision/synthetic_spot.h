@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "common/rng.h"
-#include "vision/image_frame.h"
+#include "beamguide/common/rng.h"
+#include "beamguide/vision/image_frame.h"
 
 namespace beamguide::vision::testing {
 

@@ -8,10 +8,10 @@
 #include <cstring>
 #include <string>
 
-#include "common/config_reader.h"
-#include "control/kinematics.h"
-#include "sim/arm/arm_inspect.h"
-#include "sim/arm/arm_plant.h"
+#include "beamguide/common/config_reader.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/sim/arm/arm_inspect.h"
+#include "beamguide/sim/arm/arm_plant.h"
 
 namespace beamguide::sim {
 namespace {

@@ -1,7 +1,7 @@
 // The flexible axis' measured frequency response and the margins of the
 // shipped compensator on it (sim/loop/identify.h), and the margin arithmetic
 // itself on a loop whose margins are known in closed form.
-#include "sim/loop/identify.h"
+#include "beamguide/sim/loop/identify.h"
 
 #include <gtest/gtest.h>
 

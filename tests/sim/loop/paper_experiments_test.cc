@@ -7,12 +7,12 @@
 #include <cmath>
 #include <string>
 
-#include "control/kinematics.h"
-#include "control/supervisor.h"
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/paper.h"
-#include "sim/loop/run_metrics.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/control/kinematics.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/paper.h"
+#include "beamguide/sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::sim {
 namespace {

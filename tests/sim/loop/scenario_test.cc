@@ -7,11 +7,11 @@
 #include <fstream>
 #include <string>
 
-#include "common/errors.h"
-#include "sim/loop/closed_loop.h"
-#include "sim/loop/run_folder.h"
-#include "sim/loop/run_metrics.h"
-#include "sim/loop/scenario.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/run_folder.h"
+#include "beamguide/sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::sim {
 namespace {

@@ -1,10 +1,10 @@
-#include "sim/optics/beam_hit.h"
+#include "beamguide/sim/optics/beam_hit.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "sim/optics/fast_gauss.h"
+#include "beamguide/sim/optics/fast_gauss.h"
 
 namespace beamguide::sim {
 namespace {

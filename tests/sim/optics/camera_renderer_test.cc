@@ -1,4 +1,4 @@
-#include "sim/optics/camera_renderer.h"
+#include "beamguide/sim/optics/camera_renderer.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "common/config_reader.h"
+#include "beamguide/common/config_reader.h"
 
 namespace beamguide::sim {
 namespace {

@@ -1,11 +1,11 @@
-#include "sim/optics/electrode_renderers.h"
+#include "beamguide/sim/optics/electrode_renderers.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
-#include "common/config_reader.h"
+#include "beamguide/common/config_reader.h"
 
 namespace beamguide::sim {
 namespace {
