@@ -22,3 +22,10 @@ foreach(m ${BEAMGUIDE_MODULES} apps)
     add_subdirectory(${m})
   endif()
 endforeach()
+
+# the installed package from outside: cmake --install, examples/consumer, the installed Python module
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${BEAMGUIDE_PYTHON})
+set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
+add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
