@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <limits>
 
 #include "beamguide/common/errors.h"
 
@@ -99,6 +100,10 @@ RawFrameReader::RawFrameReader(std::string path, int width_px, int height_px, in
       bit_depth_(bit_depth),
       bytes_per_px_(RawBytesPerPixel(bit_depth)),
       frame_bytes_(static_cast<std::int64_t>(width_px) * height_px * bytes_per_px_) {
+  // ints below 2^31: the product above fits in 64 bits; a zero size would divide by zero below
+  if (width_px < 1 || height_px < 1 || bit_depth < 1 || bit_depth > 16) {
+    throw InputError(path_ + ": raw frames need a size >= 1x1 and bit_depth 1..16");
+  }
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw InputError(path_ + ": cannot open the raw frame container: " + std::strerror(errno));
   unsigned char header[kRawHeaderBytes];
@@ -132,6 +137,12 @@ std::int64_t RawFrameReader::whole_frames() const {
 bool RawFrameReader::Read(std::int64_t slot, cv::Mat& image, std::string& reason) const {
   if (slot < 0) {
     reason = "frame " + std::to_string(slot) + " is negative";
+    return false;
+  }
+  // a slot beyond any file this system can hold: slot * frame_bytes would overflow
+  if (slot > (std::numeric_limits<std::int64_t>::max() - kRawHeaderBytes) / frame_bytes_ - 1) {
+    reason = "frame " + std::to_string(slot) + " is past the end: the file holds " + std::to_string(whole_frames()) +
+             " whole frames";
     return false;
   }
   image.create(height_px_, width_px_, bytes_per_px_ == 2 ? CV_16UC1 : CV_8UC1);

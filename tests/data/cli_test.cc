@@ -309,6 +309,24 @@ TEST(Cli, TruncatedRawContainerFailsClearlyOrIsSkipped) {
   EXPECT_EQ(ReadAll(*OpenFrameSource(dir + "/partial")).size(), 9u);  // a valid dataset of what was read
 }
 
+// a slot so large that slot * frame bytes wraps around 64 bits is past the end (exit 3), never frame 0
+TEST(Cli, HugeRawSlotIsAnInputErrorNamingTheLine) {
+  const std::string dir = FreshDir("cli_raw_slot_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  ASSERT_EQ(Cli("record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/ds' --frames 3 --format raw").code, 0);
+  std::string csv = ReadText(dir + "/ds/frames.csv");
+  csv.replace(csv.find("frames.raw#5,"), 13, "frames.raw#2305843009213693952,");
+  WriteText(dir + "/ds/frames.csv", csv);
+  Result r = Cli("replay '" + dir + "/ds' --out '" + dir + "/out' --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("ds/frames.raw (" + dir + "/ds/frames.csv line 7): frame 2305843009213693952 is past the end: "
+                       "the file holds 12 whole frames"),
+            std::string::npos) << r.err;
+  r = Cli("replay '" + dir + "/ds' --out '" + dir + "/skip' --quiet --skip-bad-frames");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 bad frames skipped"), std::string::npos) << r.out;
+}
+
 // one small dataset, then each bad input: its error, exit code 3, and the skip
 TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
   const std::string dir = FreshDir("cli_bad");

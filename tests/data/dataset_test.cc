@@ -342,6 +342,17 @@ TEST_F(RawDamage, ImpossibleFrameIndexNamesTheLine) {
   EXPECT_NE(Error().find("line 5: frame file " + dir_ + "/other.raw is missing"), std::string::npos) << Error();
 }
 
+// 2^61 * 1536 bytes wraps to offset 0 in 64 bits: the slot must be past the end, not frame 0
+TEST_F(RawDamage, HugeFrameIndexIsPastTheEndNotAWrappedOffset) {
+  for (const std::string slot : {"2305843009213693952", "6004799503160661", "9223372036854775807"}) {
+    ReplaceInCsv("frames.raw#3,", "frames.raw#" + slot + ",");
+    const std::string e = Error();
+    EXPECT_NE(e.find("frames.raw (" + dir_ + "/frames.csv line 5): frame " + slot +
+                     " is past the end: the file holds 6 whole frames"),
+              std::string::npos) << e;
+  }
+}
+
 TEST_F(RawDamage, ContainerThatIsNotOursOrOfAnotherSize) {
   {
     std::fstream f(fs::path(dir_) / "frames.raw", std::ios::in | std::ios::out | std::ios::binary);
