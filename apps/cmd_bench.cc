@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/share_dir.h"
@@ -99,7 +100,7 @@ int RunBenchCommand(const BenchArgs& args) {
     }
     if (detectors.empty()) throw ConfigError("bench: --detectors lists no detector");
   }
-  const int threads = args.threads > 0 ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = ThreadsOption(args.threads, "bench");
 
   // frames: a dataset / folder / video, or a rendered sweep in memory
   const auto t0 = std::chrono::steady_clock::now();

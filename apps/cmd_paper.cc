@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/threads_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/share_dir.h"
 #include "beamguide/common/shell_quote.h"
@@ -28,11 +29,11 @@ struct PaperOptions {
 };
 
 int RunPaperCommand(const PaperOptions& o) {
+  const int threads = ThreadsOption(o.threads, "paper");
   auto runs = sim::PaperRuns(o.scenarios);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
-  const int threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   const auto t0 = std::chrono::steady_clock::now();
   sim::RunPaper(runs, o.out, threads, !o.no_plots);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

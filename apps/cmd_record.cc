@@ -33,10 +33,12 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
+#include "beamguide/common/threads.h"
 #include "beamguide/data/dataset_writer.h"
 #include "beamguide/sim/optics/camera_renderer.h"
 
@@ -285,7 +287,11 @@ void Sweep::Render(int threads, const SweepFrameSink& sink) const {
     }
   };
   std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(work);
+  StartThreads(pool, workers, work, [&] {
+    std::lock_guard<std::mutex> lock(mutex);
+    next = n;
+    cv.notify_all();
+  });
   // deliver in condition order on this thread
   for (std::size_t i = 0; i < n; ++i) {
     std::vector<data::FrameRecord> frames;
@@ -336,7 +342,7 @@ int RunRecord(const RecordArgs& args) {
   wp.overwrite = args.overwrite;
   wp.png_compression = args.png_compression;
   data::DatasetWriter writer(args.out, m, wp);
-  const int threads = args.threads > 0 ? args.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = ThreadsOption(args.threads, "record");
   const std::int64_t total = sweep.frames();
   std::int64_t done = 0;
   const auto t0 = std::chrono::steady_clock::now();

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/common/threads.h"
 #include "beamguide/data/csv.h"
 #include "beamguide/vision/accuracy_stats.h"
 #include "beamguide/vision/crlb.h"
@@ -188,6 +189,9 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t d = 0; d < options.detectors.size(); ++d) tasks.push_back({d, g});
   }
+  // at most one thread per task (and no more than the system sensibly runs)
+  const int most = std::max(1, std::min<int>(MaxWorkerThreads(), static_cast<int>(tasks.size())));
+  const int threads = std::clamp(options.threads, 1, most);
   // the bounds of every group, in parallel too
   std::vector<Bounds> bounds(groups.size());
   {
@@ -196,7 +200,8 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
       for (std::size_t g; (g = next_group.fetch_add(1)) < groups.size();) bounds[g] = GroupBounds(manifest, groups[g], options.exact_crlb);
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < std::max(1, options.threads); ++t) pool.emplace_back(bound_work);
+    StartThreads(pool, std::min(static_cast<std::size_t>(threads - 1), groups.size()), bound_work,
+                 [&] { next_group = groups.size(); });
     bound_work();
     for (auto& t : pool) t.join();
   }
@@ -224,9 +229,8 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
       if (options.progress) options.progress(done, static_cast<int>(tasks.size()), name, group.condition.id);
     }
   };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(tasks.size())));
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  StartThreads(pool, static_cast<std::size_t>(threads - 1), work, [&] { next = tasks.size(); });
   work();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);

@@ -14,6 +14,7 @@
 
 #include "beamguide/common/errors.h"
 #include "beamguide/common/revision.h"
+#include "beamguide/common/threads.h"
 #include "beamguide/control/kinematics.h"
 #include "beamguide/guidance/path_program.h"
 #include "beamguide/sim/loop/closed_loop.h"
@@ -71,7 +72,10 @@ void RunPaper(std::vector<PaperRun>& runs, const std::string& out, int threads, 
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  // at most one thread per run (and no more than the system sensibly runs)
+  const std::size_t most = std::max<std::size_t>(1, std::min<std::size_t>(runs.size(), MaxWorkerThreads()));
+  const std::size_t workers = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), 1, most);
+  StartThreads(pool, workers, worker, [&] { next = runs.size(); });
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
 }

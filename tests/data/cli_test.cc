@@ -402,6 +402,28 @@ TEST(Cli, ReplaysTheRealFramesAsShipped) {
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 frames
 }
 
+// far more threads than the system can start: capped with a note, same results; negative counts are usage errors
+TEST(Cli, ThreadCountsAreCappedOrRejected) {
+  const std::string dir = FreshDir("cli_threads_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  const std::string bench = "bench --synthetic '" + dir + "/sweep.yaml' --detectors cog --no-plots --quiet --frames 2 --out '" + dir;
+  Result r = Cli(bench + "/many' --threads 100000");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("beamguide: bench: --threads 100000 capped to "), std::string::npos) << r.err;
+  ASSERT_EQ(Cli(bench + "/one' --threads 1").code, 0);
+  EXPECT_EQ(WithoutTimings(ReadText(dir + "/many/bench.csv")), WithoutTimings(ReadText(dir + "/one/bench.csv")));
+  r = Cli("record --scenario '" + dir + "/sweep.yaml' --frames 2 --out '" + dir + "/ds' --threads 100000");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("beamguide: record: --threads 100000 capped to "), std::string::npos) << r.err;
+  for (const std::string& cmd : {bench + "/neg'", "record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/neg'",
+                                "paper --no-plots --out '" + dir + "/paper'"}) {
+    r = Cli(cmd + " --threads -1");
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_NE(r.err.find("--threads must be >= 0 (0: one per core), got -1"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/paper"));
+}
+
 TEST(Cli, BenchTableIsReproducibleWithTheSameSeed) {
   const std::string dir = FreshDir("cli_bench");
   WriteText(dir + "/sweep.yaml", kSmallSweep);

@@ -1,0 +1,3 @@
+beamguide_test(common_test
+  SOURCES threads_test.cc
+  LINK beamguide_common)
