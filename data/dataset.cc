@@ -133,6 +133,11 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   m.width_px = Read<int>(root, "width_px", where, true, 0);
   m.height_px = Read<int>(root, "height_px", where, true, 0);
   if (m.width_px < 1 || m.height_px < 1) throw InputError(where + ": width_px and height_px must be >= 1");
+  if (!vision::ImageSizeIsSupported(m.width_px, m.height_px)) {
+    throw InputError(where + ": width_px x height_px is " + std::to_string(m.width_px) + "x" +
+                     std::to_string(m.height_px) + ", beyond the supported " + std::to_string(vision::kMaxImageSidePx) +
+                     " px a side and " + std::to_string(vision::kMaxImagePixels) + " pixels");
+  }
   m.bit_depth = Read<int>(root, "bit_depth", where, true, 0);
   if (m.bit_depth < 1 || m.bit_depth > 16) throw InputError(where + ": bit_depth must be in 1..16");
   // version 1 knew only PNG frames; version 2 names the storage

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -73,7 +74,7 @@ bool NaturalLess(const std::string& a, const std::string& b) {
 
 namespace {
 
-std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+std::string SizeText(long long w, long long h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 // A made-up manifest for sources without one: size and depth of the first frame.
 DatasetManifest ManifestFor(const cv::Mat& first) {
@@ -86,6 +87,54 @@ DatasetManifest ManifestFor(const cv::Mat& first) {
   m.has_truth = false;
   m.complete = true;
   return m;
+}
+
+std::string SupportedSizeText() {
+  return std::to_string(vision::kMaxImageSidePx) + " px a side and " + std::to_string(vision::kMaxImagePixels) +
+         " pixels";
+}
+
+// The size a PNG file's header claims, from its first 24 bytes; false if it is not a PNG.
+bool PngHeaderSize(const std::string& path, std::uint32_t& w, std::uint32_t& h) {
+  unsigned char b[24];
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(b), sizeof(b))) return false;
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(b, kSignature, 8) != 0 || std::memcmp(b + 12, "IHDR", 4) != 0) return false;
+  auto be32 = [&](int at) {
+    return static_cast<std::uint32_t>(b[at]) << 24 | static_cast<std::uint32_t>(b[at + 1]) << 16 |
+           static_cast<std::uint32_t>(b[at + 2]) << 8 | static_cast<std::uint32_t>(b[at + 3]);
+  };
+  w = be32(16);
+  h = be32(20);
+  return true;
+}
+
+// Decodes an image file as stored; an empty Mat and `reason` if it cannot or
+// if it is larger than any frame we read. A PNG's size is checked in its header
+// before decoding (its pixels could be gigabytes); OpenCV refuses other huge
+// files by throwing.
+cv::Mat ReadImage(const std::string& path, std::string& reason) {
+  std::uint32_t w = 0, h = 0;
+  if (PngHeaderSize(path, w, h) && !vision::ImageSizeIsSupported(w, h)) {
+    reason = "the PNG header claims " + SizeText(static_cast<long long>(w), static_cast<long long>(h)) +
+             " pixels, beyond the supported " + SupportedSizeText();
+    return {};
+  }
+  cv::Mat img;
+  try {
+    img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    reason = "cannot decode the image (" + e.err + ")";
+    return {};
+  }
+  if (img.empty()) {
+    reason = "cannot decode the image (corrupt or not an image)";
+  } else if (!vision::ImageSizeIsSupported(img.cols, img.rows)) {
+    reason = "image is " + SizeText(img.cols, img.rows) + ", beyond the supported " + SupportedSizeText();
+    img.release();
+  }
+  return img;
 }
 
 // Converts a decoded image to one grey channel of 8 or 16 bits; empty Mat + reason if it cannot.
@@ -259,10 +308,11 @@ class DatasetSource final : public FrameSource {
     const DatasetManifest& m = info_.manifest;
     fs::path full;
     if (!Inside(rec.file, where, full)) return false;
-    const cv::Mat img = cv::imread(full.string(), cv::IMREAD_UNCHANGED);
+    std::string reason;
+    const cv::Mat img = ReadImage(full.string(), reason);
     const std::string fwhere = full.string() + " (" + where + ")";
     if (img.empty()) {
-      Bad(fwhere + ": cannot decode the image (corrupt or not an image)");
+      Bad(fwhere + ": " + reason);
       return false;
     }
     if (img.channels() != 1) {
@@ -365,12 +415,12 @@ class ImageListSource final : public FrameSource {
  private:
   bool Load(std::size_t i, FrameRecord& out) {
     const std::string name = files_[i].string();
-    const cv::Mat raw = cv::imread(name, cv::IMREAD_UNCHANGED);
+    std::string reason;
+    const cv::Mat raw = ReadImage(name, reason);
     if (raw.empty()) {
-      Bad(name + ": cannot decode the image (corrupt or not an image)");
+      Bad(name + ": " + reason);
       return false;
     }
-    std::string reason;
     cv::Mat img = ToGrey(raw, reason);
     if (img.empty()) {
       Bad(name + ": unsupported image (" + reason + ")");
@@ -460,6 +510,10 @@ class VideoSource final : public FrameSource {
       const std::string name = info_.path + " frame " + std::to_string(index);
       if (img.empty()) {
         Bad(name + ": unsupported pixels (" + reason + ")");
+        continue;
+      }
+      if (!vision::ImageSizeIsSupported(img.cols, img.rows)) {
+        Bad(name + ": frame is " + SizeText(img.cols, img.rows) + ", beyond the supported " + SupportedSizeText());
         continue;
       }
       FrameRecord rec;

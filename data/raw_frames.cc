@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/vision/camera_model.h"
 
 namespace beamguide::data {
 
@@ -36,8 +37,9 @@ void SwapPixels16(unsigned char* p, std::size_t bytes) {
 // ---------------------------------------------------------------------------
 RawFrameWriter::RawFrameWriter(std::string path, int width_px, int height_px, int bit_depth)
     : path_(std::move(path)), width_px_(width_px), height_px_(height_px), bytes_per_px_(RawBytesPerPixel(bit_depth)) {
-  if (width_px < 1 || height_px < 1 || bit_depth < 1 || bit_depth > 16) {
-    throw ConfigError(path_ + ": raw frames need a size >= 1x1 and bit_depth 1..16");
+  if (!vision::ImageSizeIsSupported(width_px, height_px) || bit_depth < 1 || bit_depth > 16) {
+    throw ConfigError(path_ + ": raw frames need a supported size (1x1 to " + std::to_string(vision::kMaxImagePixels) +
+                      " pixels) and bit_depth 1..16");
   }
   file_ = std::fopen(path_.c_str(), "wb");
   if (!file_) throw InputError("cannot open " + path_ + " for writing: " + std::strerror(errno));
@@ -101,8 +103,9 @@ RawFrameReader::RawFrameReader(std::string path, int width_px, int height_px, in
       bytes_per_px_(RawBytesPerPixel(bit_depth)),
       frame_bytes_(static_cast<std::int64_t>(width_px) * height_px * bytes_per_px_) {
   // ints below 2^31: the product above fits in 64 bits; a zero size would divide by zero below
-  if (width_px < 1 || height_px < 1 || bit_depth < 1 || bit_depth > 16) {
-    throw InputError(path_ + ": raw frames need a size >= 1x1 and bit_depth 1..16");
+  if (!vision::ImageSizeIsSupported(width_px, height_px) || bit_depth < 1 || bit_depth > 16) {
+    throw InputError(path_ + ": raw frames need a supported size (1x1 to " + std::to_string(vision::kMaxImagePixels) +
+                     " pixels) and bit_depth 1..16");
   }
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw InputError(path_ + ": cannot open the raw frame container: " + std::strerror(errno));

@@ -7,8 +7,17 @@
 namespace beamguide::vision {
 
 void CameraModel::Params::Validate() const {
-  if (width_px < 2) throw ConfigError("camera.width_px must be >= 2 (got " + std::to_string(width_px) + ")");
-  if (height_px < 2) throw ConfigError("camera.height_px must be >= 2 (got " + std::to_string(height_px) + ")");
+  const std::string sides = "2.." + std::to_string(kMaxImageSidePx);
+  if (width_px < 2 || width_px > kMaxImageSidePx) {
+    throw ConfigError("camera.width_px must be in " + sides + " (got " + std::to_string(width_px) + ")");
+  }
+  if (height_px < 2 || height_px > kMaxImageSidePx) {
+    throw ConfigError("camera.height_px must be in " + sides + " (got " + std::to_string(height_px) + ")");
+  }
+  if (!ImageSizeIsSupported(width_px, height_px)) {
+    throw ConfigError("camera.width_px x camera.height_px must be at most " + std::to_string(kMaxImagePixels) +
+                      " pixels (got " + std::to_string(width_px) + "x" + std::to_string(height_px) + ")");
+  }
   RequirePositive(field_of_view_x_m, "camera.field_of_view_x_m");
   RequirePositive(screen_distance_m, "camera.screen_distance_m");
   RequireFinite(u0_px, "camera.u0_px");

@@ -10,6 +10,17 @@
 
 namespace beamguide::vision {
 
+// The largest frames any reader or renderer accepts: sides up to 16384 px and
+// 2^26 pixels in all (128 MiB of 16-bit pixels), so that width * height fits
+// an int with room to spare and a bad size is an error, not a huge allocation.
+inline constexpr int kMaxImageSidePx = 16384;
+inline constexpr long long kMaxImagePixels = 1LL << 26;
+
+// True if a w x h image is within the limits above (and at least 1 x 1).
+inline bool ImageSizeIsSupported(long long w, long long h) {
+  return w >= 1 && h >= 1 && w <= kMaxImageSidePx && h <= kMaxImageSidePx && w * h <= kMaxImagePixels;
+}
+
 class CameraModel {
  public:
   struct Params {

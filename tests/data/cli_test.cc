@@ -327,6 +327,58 @@ TEST(Cli, HugeRawSlotIsAnInputErrorNamingTheLine) {
   EXPECT_NE(r.out.find("1 bad frames skipped"), std::string::npos) << r.out;
 }
 
+// A 2x2 PNG whose header (with a valid CRC) claims w x h pixels.
+std::string PngClaiming(std::uint32_t w, std::uint32_t h) {
+  std::vector<uchar> bytes;
+  cv::imencode(".png", cv::Mat(2, 2, CV_16UC1, cv::Scalar(7)), bytes);
+  std::string png(bytes.begin(), bytes.end());
+  auto put32 = [&](std::size_t at, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) png[at + i] = static_cast<char>(v >> (24 - 8 * i));
+  };
+  put32(16, w);
+  put32(20, h);
+  std::uint32_t crc = 0xffffffffu;  // CRC-32 of the chunk type and data (bytes 12..28)
+  for (std::size_t i = 12; i < 29; ++i) {
+    crc ^= static_cast<unsigned char>(png[i]);
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  put32(29, ~crc);
+  return png;
+}
+
+// sizes no reader can hold are input errors naming the file, never an
+// overflow, a huge allocation or an internal error
+TEST(Cli, HugeFrameSizesAreInputErrorsNamingTheFile) {
+  const std::string dir = FreshDir("cli_huge_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  ASSERT_EQ(Cli("record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/ds' --frames 3").code, 0);
+  ASSERT_EQ(Cli("record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/raw' --frames 3 --format raw").code, 0);
+  // a PNG frame whose header claims 100000 x 100000 pixels: in a dataset, and alone
+  WriteText(dir + "/ds/frames/000005.png", PngClaiming(100000, 100000));
+  const std::string claim = "the PNG header claims 100000x100000 pixels, beyond the supported 16384 px a side";
+  Result r = Cli("replay '" + dir + "/ds' --out '" + dir + "/out' --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("ds/frames/000005.png (" + dir + "/ds/frames.csv line 7): " + claim), std::string::npos) << r.err;
+  r = Cli("replay '" + dir + "/ds/frames/000005.png' --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("ds/frames/000005.png: " + claim), std::string::npos) << r.err;
+  // a raw dataset whose manifest and container header say 2^31 - 1 pixels wide
+  std::string manifest = ReadText(dir + "/raw/manifest.yaml");
+  for (std::size_t at; (at = manifest.find("width_px: 48\n")) != std::string::npos;) {  // the camera's too
+    manifest.replace(at, 13, "width_px: 2147483647\n");
+  }
+  WriteText(dir + "/raw/manifest.yaml", manifest);
+  {
+    std::fstream f(dir + "/raw/frames.raw", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(8);
+    f.write("\xff\xff\xff\x7f", 4);
+  }
+  r = Cli("replay '" + dir + "/raw' --out '" + dir + "/out2' --quiet");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("raw/manifest.yaml: width_px x height_px is 2147483647x40, beyond the supported"),
+            std::string::npos) << r.err;
+}
+
 // one small dataset, then each bad input: its error, exit code 3, and the skip
 TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
   const std::string dir = FreshDir("cli_bad");

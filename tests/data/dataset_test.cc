@@ -508,6 +508,15 @@ TEST(DatasetManifest, ValidationNamesFileAndKey) {
   std::string badnum = good;
   badnum.replace(badnum.find("bit_depth: 12"), 13, "bit_depth: lots");
   EXPECT_NE(message(badnum).find("'bit_depth'"), std::string::npos);
+  // sizes beyond what any reader allocates (width * height would overflow an int)
+  for (const auto& [w, h] : {std::pair<int, int>{2147483647, 24}, {32, 100000}, {16384, 16384}}) {
+    std::string huge = good;
+    huge.replace(huge.find("width_px: 32\n"), 13, "width_px: " + std::to_string(w) + "\n");
+    huge.replace(huge.find("height_px: 24\n"), 14, "height_px: " + std::to_string(h) + "\n");
+    EXPECT_NE(message(huge).find("x/manifest.yaml: width_px x height_px is " + std::to_string(w) + "x" +
+                                 std::to_string(h) + ", beyond the supported 16384 px a side and 67108864 pixels"),
+              std::string::npos) << message(huge);
+  }
 }
 
 TEST(Csv, DoublesRoundTrip) {

@@ -155,6 +155,30 @@ TEST(RunCommand, UnusableOutputFolderFailsFirst) {
   }
 }
 
+// Camera sizes whose pixel count overflows an int or would need gigabytes are
+// configuration errors naming the key (exit 2), before anything is allocated.
+TEST(RunCommand, HugeCameraSizesExitTwoNamingTheKey) {
+  const std::string log = ::testing::TempDir() + "cli_huge_camera.log";
+  const std::string out = ::testing::TempDir() + "cli_huge_camera_out";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--set sensor.camera.camera.width_px=2147483647", "camera.width_px must be in 2..16384 (got 2147483647)"},
+      {"--set sensor.camera.camera.width_px=100000 --set sensor.camera.camera.height_px=100000",
+       "camera.width_px must be in 2..16384 (got 100000)"},
+      {"--set sensor.camera.camera.height_px=0", "camera.height_px must be in 2..16384 (got 0)"},
+      {"--set sensor.camera.camera.width_px=16384 --set sensor.camera.camera.height_px=16384",
+       "camera.width_px x camera.height_px must be at most 67108864 pixels (got 16384x16384)"},
+  };
+  for (const auto& [set, message] : cases) {
+    const std::string cmd = std::string(BEAMGUIDE_CLI) + " run " + kDir + "/impulse_endpoint.yaml --no-plots --out " +
+                            out + " " + set + " > " + log + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << set;
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("impulse_endpoint.yaml: sensor.camera: " + message), std::string::npos) << text;
+  }
+}
+
 // The command line: a bad key is exit 2 with one line naming key and file,
 // and no run folder is left behind.
 TEST(RunCommand, BadScenarioExitsTwoNamingTheKey) {
