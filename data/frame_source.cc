@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -252,8 +253,15 @@ class DatasetSource final : public FrameSource {
       Bad(where + ": column '" + CoreColumns()[i] + "' cannot be read ('" + cells[i] + "')");
       return false;
     };
+    // time and truth are measured quantities: nan or inf would poison every statistic
+    auto read_finite = [&](std::size_t i, double& value) {
+      if (!ParseDouble(cells[i], value)) return bad_cell(i);
+      if (std::isfinite(value)) return true;
+      Bad(where + ": column '" + CoreColumns()[i] + "' is not a finite number ('" + cells[i] + "')");
+      return false;
+    };
     if (!ParseInt64(cells[0], rec.frame.index)) return bad_cell(0);
-    if (!ParseDouble(cells[1], rec.frame.time_s)) return bad_cell(1);
+    if (!read_finite(1, rec.frame.time_s)) return false;
     rec.file = cells[2];
     rec.condition = cells[3];
     if (!rec.condition.empty() && !m.FindCondition(rec.condition)) {
@@ -266,7 +274,7 @@ class DatasetSource final : public FrameSource {
       if (!ParseFlag(cells[5], t.on_active_area)) return bad_cell(5);
       double* fields[] = {&t.u_px, &t.v_px, &t.x_m, &t.y_m, &t.signal_e, &t.sigma_u_px, &t.sigma_v_px, &t.incidence_rad};
       for (std::size_t k = 0; k < 8; ++k) {
-        if (!ParseDouble(cells[6 + k], *fields[k])) return bad_cell(6 + k);
+        if (!read_finite(6 + k, *fields[k])) return false;
       }
       rec.has_truth = true;
     }

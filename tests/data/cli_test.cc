@@ -412,6 +412,15 @@ TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
       {"wrong size", [&] { cv::imwrite((ds / "frames/000005.png").string(), cv::Mat(10, 10, CV_16UC1)); },
        "image is 10x10, the manifest says 48x40"},
       {"bad row", [&] { replace("\n5,", "\nfive,"); }, "frames.csv line 7: column 'index' cannot be read"},
+      {"nan time", [&] { replace("\n5,0.004,", "\n5,nan,"); }, "frames.csv line 7: column 'time_s' is not a finite number ('nan')"},
+      {"nan truth",
+       [&] {  // u_px of frame 5, the cell after beam_on and on_active_area
+         std::string t = csv;
+         const std::size_t at = t.find(",1,1,", t.find("frames/000005.png,")) + 5;
+         t.replace(at, t.find(',', at) - at, "nan");
+         WriteText(ds / "frames.csv", t);
+       },
+       "frames.csv line 7: column 'u_px' is not a finite number ('nan')"},
       {"escaping path", [&] { replace("frames/000005.png", "../../etc/passwd"); },
        "frames.csv line 7: file '../../etc/passwd' points outside the dataset folder"},
   };

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/data/csv.h"
 #include "beamguide/data/dataset_writer.h"
 #include "beamguide/data/frame_source.h"
 #include "tests/data/test_frames.h"
@@ -120,6 +122,45 @@ TEST(DatasetReader, UnparsableRows) {
   WriteText(csv, original);
   Edit(csv, "index,time_s", "idx,time_s");
   EXPECT_NE(ErrorOf(dir).find("line 1: header does not match"), std::string::npos);
+}
+
+// sets cell `column` of line `line` (1 = the header) of a CSV file
+void SetCell(const fs::path& p, int line, std::size_t column, const std::string& value) {
+  std::stringstream in(ReadText(p));
+  std::string out;
+  int n = 0;
+  for (std::string row; std::getline(in, row);) {
+    if (++n == line) {
+      auto cells = SplitCsvLine(row);
+      cells.at(column) = value;
+      row.clear();
+      for (const auto& c : cells) row += (row.empty() ? "" : ",") + c;
+    }
+    out += row + "\n";
+  }
+  WriteText(p, out);
+}
+
+TEST(DatasetReader, NonFiniteTimeOrTruthNamesLineAndColumn) {
+  const std::string dir = MakeDataset("nonfinite");
+  const fs::path csv = fs::path(dir) / "frames.csv";
+  const std::string original = ReadText(csv);
+  const std::vector<std::tuple<std::size_t, std::string, std::string>> cases = {
+      {1, "time_s", "nan"}, {6, "u_px", "nan"}, {7, "v_px", "-nan"}, {10, "signal_e", "inf"}, {13, "incidence_rad", "-inf"}};
+  for (const auto& [column, name, value] : cases) {
+    SCOPED_TRACE(name);
+    WriteText(csv, original);
+    SetCell(csv, 4, column, value);
+    const std::string e = ErrorOf(dir);
+    EXPECT_NE(e.find(dir + "/frames.csv line 4: column '" + name + "' is not a finite number ('" + value + "')"),
+              std::string::npos) << e;
+    std::int64_t n = 0;
+    std::vector<std::string> warnings;
+    EXPECT_EQ(ErrorOf(dir, &n, true, &warnings), "");
+    EXPECT_EQ(n, 4);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("is not a finite number ('" + value + "') (skipped)"), std::string::npos) << warnings[0];
+  }
 }
 
 TEST(DatasetReader, PathsOutsideTheFolder) {
