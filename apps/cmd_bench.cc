@@ -170,10 +170,10 @@ int RunBenchCommand(const BenchArgs& args) {
   std::string errors = "detector,condition,err_u_px,err_v_px\n", timings = "detector,condition,us\n";
   for (const auto& r : results) {
     for (std::size_t i = 0; i < r.err_u_px.size(); ++i) {
-      errors += r.detector + "," + r.condition.id + "," + data::FormatDouble(r.err_u_px[i]) + "," +
+      errors += CsvCell(r.detector) + "," + CsvCell(r.condition.id) + "," + data::FormatDouble(r.err_u_px[i]) + "," +
                 data::FormatDouble(r.err_v_px[i]) + "\n";
     }
-    for (float us : r.us) timings += r.detector + "," + r.condition.id + "," + data::FormatDouble(us) + "\n";
+    for (float us : r.us) timings += CsvCell(r.detector) + "," + CsvCell(r.condition.id) + "," + data::FormatDouble(us) + "\n";
   }
   WriteFileAtomic((out / "errors.csv").string(), errors);
   WriteFileAtomic((out / "timings.csv").string(), timings);

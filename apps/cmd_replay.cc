@@ -184,7 +184,7 @@ int RunReplay(const ReplayArgs& args) {
         }
         stats.Add(m, rec.truth, us, sd_u, sd_v);
       }
-      std::string row = std::to_string(rec.frame.index) + "," + rec.file + "," + (m.found() ? "1" : "0") + "," +
+      std::string row = std::to_string(rec.frame.index) + "," + CsvCell(rec.file) + "," + (m.found() ? "1" : "0") + "," +
                         data::FormatDouble(m.u_px) + "," + data::FormatDouble(m.v_px) + "," +
                         data::FormatDouble(std::sqrt(std::max(0.0, m.cov_uu_px2))) + "," +
                         data::FormatDouble(std::sqrt(std::max(0.0, m.cov_vv_px2))) + "," +

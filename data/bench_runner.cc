@@ -269,7 +269,7 @@ std::string BenchTable(const std::vector<BenchResult>& results, bool markdown) {
   auto row = [&](const std::vector<std::string>& cells) {
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (markdown) out << "| ";
-      out << cells[i];
+      out << (markdown ? cells[i] : CsvCell(cells[i]));
       out << (markdown ? " " : (i + 1 < cells.size() ? "," : ""));
     }
     out << (markdown ? "|\n" : "\n");

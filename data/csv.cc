@@ -1,5 +1,6 @@
 #include "beamguide/data/csv.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -57,22 +58,47 @@ bool ParseFlag(const std::string& cell, bool& value) {
   return false;
 }
 
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> cells;
+namespace {
+
+// Reads the quoted cell that starts at line[at] == '"' into `cell`; returns the
+// index after its closing quote, or npos if the quote is never closed.
+std::string::size_type ReadQuotedCell(const std::string& line, std::string::size_type at, std::string& cell) {
+  for (++at; at < line.size(); ++at) {
+    if (line[at] != '"') {
+      cell += line[at];
+    } else if (at + 1 < line.size() && line[at + 1] == '"') {
+      cell += '"';  // a doubled quote
+      ++at;
+    } else {
+      return at + 1;
+    }
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+bool SplitCsvLine(const std::string& line, std::vector<std::string>& cells) {
+  cells.clear();
   std::string::size_type start = 0;
   for (;;) {
-    const auto comma = line.find(',', start);
-    if (comma == std::string::npos) {
-      cells.push_back(line.substr(start));
-      return cells;
+    std::string cell;
+    std::string::size_type end;
+    if (start < line.size() && line[start] == '"') {
+      end = ReadQuotedCell(line, start, cell);
+      if (end == std::string::npos || (end < line.size() && line[end] != ',')) return false;
+    } else {
+      end = std::min(line.find(',', start), line.size());
+      cell = line.substr(start, end - start);
     }
-    cells.push_back(line.substr(start, comma - start));
-    start = comma + 1;
+    cells.push_back(std::move(cell));
+    if (end >= line.size()) return true;
+    start = end + 1;
   }
 }
 
-bool IsPlainCell(const std::string& cell) {
-  return cell.find_first_of(",\"\r\n") == std::string::npos;
-}
+bool IsPlainCell(const std::string& cell) { return !CsvCellNeedsQuotes(cell); }
+
+bool HasLineBreak(const std::string& cell) { return cell.find_first_of("\r\n") != std::string::npos; }
 
 }  // namespace beamguide::data

@@ -119,10 +119,10 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
   if (!condition.empty() && !manifest_.FindCondition(condition)) {
     throw InputError(what + ": unknown condition '" + condition + "'");
   }
-  if (!IsPlainCell(condition)) throw InputError(what + ": condition id is not a plain CSV cell");
-
+  // cells with commas or quotes are quoted; a frames.csv row is one line
+  if (HasLineBreak(condition)) throw InputError(what + ": condition id holds a line break");
   for (const auto& e : extras) {
-    if (!IsPlainCell(e)) throw InputError(what + ": extra value '" + e + "' is not a plain CSV cell");
+    if (HasLineBreak(e)) throw InputError(what + ": extra value '" + e + "' holds a line break");
   }
   // the row is formatted by the writing thread (a dozen shortest-exact doubles cost microseconds)
   Job job;
@@ -167,7 +167,8 @@ void DatasetWriter::Append(const vision::ImageFrame& frame, const vision::SpotTr
 }
 
 std::string DatasetWriter::FormatRow(const Job& job, const std::string& file) const {
-  std::string r = std::to_string(job.index) + "," + FormatDouble(job.time_s) + "," + file + "," + job.condition;
+  std::string r = std::to_string(job.index) + "," + FormatDouble(job.time_s) + "," + CsvCell(file) + "," +
+                  CsvCell(job.condition);
   if (job.has_truth) {
     const vision::SpotTruth& t = job.truth;
     r += std::string(",") + (t.beam_on ? "1" : "0") + "," + (t.on_active_area ? "1" : "0");
@@ -177,7 +178,7 @@ std::string DatasetWriter::FormatRow(const Job& job, const std::string& file) co
   } else {
     r += ",,,,,,,,,,";
   }
-  for (const auto& e : job.extras) r += "," + e;
+  for (const auto& e : job.extras) r += "," + CsvCell(e);
   r += "\n";
   return r;
 }

@@ -79,8 +79,8 @@ class DatasetWriter {
 
   // Queues one frame. The image must be CV_8UC1 or CV_16UC1 of the manifest's
   // size; `truth` may be null only when the manifest has no truth; `extras`
-  // holds one plain cell per manifest extra column; `condition` is a manifest
-  // condition id or empty. Throws InputError on a mismatch or a failed write.
+  // holds one cell per manifest extra column (commas and quotes are quoted,
+  // line breaks refused); `condition` is a manifest condition id or empty. Throws InputError on a mismatch or a failed write.
   void Append(const vision::ImageFrame& frame, const vision::SpotTruth* truth,
               const std::vector<std::string>& extras = {}, const std::string& condition = "");
 

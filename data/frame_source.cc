@@ -183,8 +183,8 @@ class DatasetSource final : public FrameSource {
     line_ = 1;
     std::vector<std::string> expected = CoreColumns();
     expected.insert(expected.end(), m.extra_columns.begin(), m.extra_columns.end());
-    const auto got = SplitCsvLine(StripCr(header));
-    if (got != expected) {
+    std::vector<std::string> got;
+    if (!SplitCsvLine(StripCr(header), got) || got != expected) {
       std::string want;
       for (const auto& c : expected) want += (want.empty() ? "" : ",") + c;
       throw InputError(csv_name_ + " line 1: header does not match the manifest; expected '" + want + "'");
@@ -242,7 +242,11 @@ class DatasetSource final : public FrameSource {
 
   bool ParseRow(const std::string& line, const std::string& where, FrameRecord& out) {
     const DatasetManifest& m = info_.manifest;
-    const auto cells = SplitCsvLine(line);
+    std::vector<std::string> cells;
+    if (!SplitCsvLine(line, cells)) {
+      Bad(where + ": a quoted cell is not closed, or its closing quote is not followed by a comma");
+      return false;
+    }
     if (cells.size() != columns_) {
       Bad(where + ": expected " + std::to_string(columns_) + " cells, found " + std::to_string(cells.size()));
       return false;

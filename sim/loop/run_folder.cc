@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "beamguide/common/atomic_file.h"
+#include "beamguide/common/csv_cell.h"
 #include "beamguide/common/revision.h"
 #include "beamguide/common/share_dir.h"
 #include "beamguide/common/shell_quote.h"
@@ -57,7 +58,8 @@ std::string TimeSeriesCsv(const RunResult& r) {
 std::string EventsCsv(const RunResult& r) {
   std::ostringstream out;
   out << "time_s,kind,detail\n";
-  for (const auto& e : r.events) out << Num(e.time_s) << ',' << e.kind << ",\"" << e.detail << "\"\n";
+  // the detail is free text, always quoted
+  for (const auto& e : r.events) out << Num(e.time_s) << ',' << CsvCell(e.kind) << ',' << QuotedCsvCell(e.detail) << '\n';
   return out.str();
 }
 

@@ -454,6 +454,32 @@ TEST(Cli, EveryBadInputFailsClearlyOrIsSkipped) {
   EXPECT_EQ(Cli("bench --dataset '" + ds.string() + "' --detectors cog,nope --no-plots --out '" + dir + "/b2'").code, 2);
 }
 
+// a source path with a comma and a quote: detections.csv quotes the file cell (RFC 4180)
+TEST(Cli, DetectionsCsvQuotesAFilePathWithCommaAndQuote) {
+  const std::string dir = FreshDir("cli_quoted_" + std::to_string(::getpid())) + "/shots, \"best\"";
+  fs::create_directories(dir);
+  cv::imwrite(dir + "/frame_1.png", cv::Mat(20, 24, CV_16UC1, cv::Scalar(100)));
+  cv::imwrite(dir + "/frame_2.png", cv::Mat(20, 24, CV_16UC1, cv::Scalar(100)));
+  const Result r = Cli("replay '" + dir + "' --detector cog --out '" + dir + "/out' --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::stringstream csv(ReadText(dir + "/out/detections.csv"));
+  std::string line;
+  std::vector<std::string> cells;
+  ASSERT_TRUE(std::getline(csv, line));
+  ASSERT_TRUE(SplitCsvLine(line, cells));
+  const std::size_t columns = cells.size();
+  EXPECT_EQ(columns, 9u);
+  for (int i = 1; i <= 2; ++i) {
+    ASSERT_TRUE(std::getline(csv, line));
+    EXPECT_NE(line.find(",\"" + fs::path(dir).parent_path().string() + "/shots, \"\"best\"\"/frame_" +
+                        std::to_string(i) + ".png\","),
+              std::string::npos) << line;
+    ASSERT_TRUE(SplitCsvLine(line, cells)) << line;
+    EXPECT_EQ(cells.size(), columns) << line;
+    EXPECT_EQ(cells[1], dir + "/frame_" + std::to_string(i) + ".png");
+  }
+}
+
 TEST(Cli, ReplaysTheRealFramesAsShipped) {
   const std::string cmd = std::string("cd '") + BEAMGUIDE_SOURCE_DIR + "' && '" + BEAMGUIDE_CLI +
                           "' replay data/samples/realdata/fokuspokus-real1 --quiet > /dev/null 2>&1";

@@ -19,6 +19,7 @@
 #include <tuple>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/data/bench_runner.h"
 #include "beamguide/data/csv.h"
 #include "beamguide/data/dataset_writer.h"
 #include "beamguide/data/frame_source.h"
@@ -424,7 +425,7 @@ TEST(DatasetWriter, RejectsMismatchedFramesAndExistingDatasets) {
   EXPECT_THROW(w.Append(wrong, &t, {"1", "2", "joint"}), InputError);
   EXPECT_THROW(w.Append(good, nullptr, {"1", "2", "joint"}), InputError);       // truth required
   EXPECT_THROW(w.Append(good, &t, {"1", "2"}), InputError);                     // extras count
-  EXPECT_THROW(w.Append(good, &t, {"1", "2", "a,b"}), InputError);              // not a plain cell
+  EXPECT_THROW(w.Append(good, &t, {"1", "2", "a\nb"}), InputError);             // a line break
   EXPECT_THROW(w.Append(good, &t, {"1", "2", "joint"}, "nope"), InputError);    // unknown condition
   w.Append(good, &t, {"1", "2", "joint"});
   EXPECT_EQ(w.Finish(), 1);
@@ -516,6 +517,59 @@ TEST(DatasetManifest, ValidationNamesFileAndKey) {
     EXPECT_NE(message(huge).find("x/manifest.yaml: width_px x height_px is " + std::to_string(w) + "x" +
                                  std::to_string(h) + ", beyond the supported 16384 px a side and 67108864 pixels"),
               std::string::npos) << message(huge);
+  }
+}
+
+TEST(Csv, QuotedCellsPerRfc4180) {
+  std::vector<std::string> cells;
+  ASSERT_TRUE(SplitCsvLine("a,\"b, c\",\"say \"\"hi\"\"\",,\"\"", cells));
+  EXPECT_EQ(cells, (std::vector<std::string>{"a", "b, c", "say \"hi\"", "", ""}));
+  ASSERT_TRUE(SplitCsvLine("", cells));
+  EXPECT_EQ(cells, std::vector<std::string>{""});
+  ASSERT_TRUE(SplitCsvLine("x,", cells));
+  EXPECT_EQ(cells, (std::vector<std::string>{"x", ""}));
+  EXPECT_FALSE(SplitCsvLine("a,\"open", cells));         // never closed
+  EXPECT_FALSE(SplitCsvLine("a,\"closed\"junk,b", cells));  // text after the closing quote
+  for (const std::string text : {"plain", "a,b", "\"", "say \"hi\", then", ",", ""}) {
+    ASSERT_TRUE(SplitCsvLine(CsvCell(text) + ",z", cells)) << text;
+    EXPECT_EQ(cells, (std::vector<std::string>{text, "z"}));
+  }
+  EXPECT_EQ(CsvCell("plain"), "plain");
+  EXPECT_EQ(CsvCell("a,\"b\""), "\"a,\"\"b\"\"\"");
+  // bench.csv: a condition id from a dataset's manifest is free text
+  BenchResult r;
+  r.detector = "cog";
+  r.condition.id = "dim, \"far\"";
+  const std::string table = BenchTable({r}, false);
+  const std::string row = table.substr(table.find('\n') + 1, table.rfind('\n') - table.find('\n') - 1);
+  ASSERT_TRUE(SplitCsvLine(row, cells)) << row;
+  EXPECT_EQ(cells.size(), 12u) << row;
+  EXPECT_EQ(cells[1], r.condition.id);
+}
+
+// condition ids and extra values with commas and quotes are quoted in frames.csv and read back
+TEST(DatasetWriter, CommasAndQuotesInCellsRoundTrip) {
+  const std::string dir = FreshDir("quoted_cells");
+  DatasetManifest m = TestManifest();
+  m.conditions = {{"spot 1.5, \"bright\"", {{"signal_e", 1000.0}}}};
+  DatasetWriter w(dir, m);
+  Rng rng(3);
+  vision::SpotTruth t;
+  w.Append(MakeSpotFrame(32, 24, 5, 5, 1, 100, 0, rng, &t), &t, {"1", "2", "endpoint, \"tuned\""}, m.conditions[0].id);
+  ASSERT_EQ(w.Finish(), 1);
+  EXPECT_NE(ReadText(fs::path(dir) / "frames.csv").find(",\"spot 1.5, \"\"bright\"\"\","), std::string::npos);
+  const auto back = ReadAll(*OpenFrameSource(dir));
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].condition, m.conditions[0].id);
+  EXPECT_EQ(back[0].extras, (std::vector<std::string>{"1", "2", "endpoint, \"tuned\""}));
+  std::string csv = ReadText(fs::path(dir) / "frames.csv");
+  csv.erase(csv.rfind('"'), 1);  // the last cell's closing quote
+  WriteText(fs::path(dir) / "frames.csv", csv);
+  try {
+    ReadAll(*OpenFrameSource(dir));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frames.csv line 2: a quoted cell is not closed"), std::string::npos) << e.what();
   }
 }
 

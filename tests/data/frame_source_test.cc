@@ -131,7 +131,8 @@ void SetCell(const fs::path& p, int line, std::size_t column, const std::string&
   int n = 0;
   for (std::string row; std::getline(in, row);) {
     if (++n == line) {
-      auto cells = SplitCsvLine(row);
+      std::vector<std::string> cells;
+      ASSERT_TRUE(SplitCsvLine(row, cells));
       cells.at(column) = value;
       row.clear();
       for (const auto& c : cells) row += (row.empty() ? "" : ",") + c;

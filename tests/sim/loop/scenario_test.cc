@@ -179,6 +179,17 @@ TEST(RunCommand, HugeCameraSizesExitTwoNamingTheKey) {
   }
 }
 
+// events.csv: the free-text detail is quoted with its quotes doubled (RFC 4180)
+TEST(RunFolder, EventDetailsAreQuotedCsvCells) {
+  RunResult r;
+  LoopEvent e;
+  e.time_s = 0.5;
+  e.kind = "disturbance";
+  e.detail = "push \"5 N\", tool frame";
+  r.events.push_back(e);
+  EXPECT_EQ(EventsCsv(r), "time_s,kind,detail\n0.5,disturbance,\"push \"\"5 N\"\", tool frame\"\n");
+}
+
 // The command line: a bad key is exit 2 with one line naming key and file,
 // and no run folder is left behind.
 TEST(RunCommand, BadScenarioExitsTwoNamingTheKey) {
