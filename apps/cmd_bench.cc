@@ -10,6 +10,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -21,6 +22,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/option_checks.h"
 #include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/atomic_file.h"
@@ -96,7 +98,11 @@ int RunBenchCommand(const BenchArgs& args) {
   } else {
     std::stringstream ss(args.detectors);
     for (std::string d; std::getline(ss, d, ',');) {
-      if (!d.empty()) detectors.push_back(d);
+      if (d.empty()) continue;
+      if (std::find(detectors.begin(), detectors.end(), d) != detectors.end()) {
+        throw ConfigError("bench: --detectors lists '" + d + "' twice");
+      }
+      detectors.push_back(d);
     }
     if (detectors.empty()) throw ConfigError("bench: --detectors lists no detector");
   }
@@ -201,14 +207,17 @@ const CommandRegistrar kBench(
       sub.add_option("--out", args->out, "output folder")->capture_default_str();
       sub.add_option("--threads", args->threads, "worker threads (default: all cores)");
       sub.add_option("--seed", args->seed, "seed of the synthetic sweep (default: the scenario's)");
-      sub.add_option("--frames", args->frames, "frames per condition of the synthetic sweep");
+      const auto* frames = sub.add_option("--frames", args->frames, "frames per condition of the synthetic sweep");
       sub.add_flag("--json", args->json, "print bench.json to stdout instead of the Markdown table");
       sub.add_flag("--no-plots", args->no_plots, "do not run scripts/plot_bench.py");
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames of --dataset");
       sub.add_flag("--quiet", args->quiet, "no progress on stderr");
       sub.add_flag("--exact-crlb", args->exact_crlb,
                    "exact Poisson x Gaussian CRLB per frame (about 50 ms a frame) instead of the shifted-Poisson one");
-      return [args]() { return RunBenchCommand(*args); };
+      return [args, frames]() {
+        RequireAtLeast(frames, args->frames, 1, "bench");
+        return RunBenchCommand(*args);
+      };
     });
 
 }  // namespace

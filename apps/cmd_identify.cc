@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/option_checks.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/sim/loop/identify.h"
 #include "beamguide/sim/loop/run_folder.h"
@@ -71,9 +72,12 @@ const CommandRegistrar kIdentify(
       app.add_option("--min-hz", o->p.min_frequency_hz, "Lowest frequency");
       app.add_option("--max-hz", o->p.max_frequency_hz, "Highest frequency");
       app.add_option("--points", o->p.points, "Frequencies, log-spaced");
-      app.add_option("--delay-s", o->p.delay_s, "Measurement delay in the loop (default: from the sensor)");
+      const auto* delay = app.add_option("--delay-s", o->p.delay_s, "Measurement delay in the loop (default: from the sensor)");
       app.add_flag("--no-plots", o->no_plots, "Do not make bode.png");
-      return [o]() { return Identify(*o); };
+      return [o, delay]() {
+        RequireFiniteOption(delay, o->p.delay_s, "identify", /*non_negative=*/true);
+        return Identify(*o);
+      };
     });
 
 }  // namespace

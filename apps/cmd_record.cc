@@ -33,6 +33,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/option_checks.h"
 #include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/config_reader.h"
@@ -370,13 +371,16 @@ const CommandRegistrar kRecord(
       sub.add_option("--scenario", args->scenario, "sweep scenario YAML (default: the standard sweep)");
       sub.add_option("--out", args->out, "dataset folder to create")->required();
       sub.add_option("--seed", args->seed, "override the scenario's seed");
-      sub.add_option("--frames", args->frames, "override frames_per_condition");
+      const auto* frames = sub.add_option("--frames", args->frames, "override frames_per_condition");
       sub.add_option("--threads", args->threads, "render threads (default: all cores); same bytes for any count");
       sub.add_option("--format", args->format, "frame storage: png (one file per frame) or raw (frames.raw)")
           ->capture_default_str();
       sub.add_option("--png-compression", args->png_compression, "PNG level 0..9")->capture_default_str();
       sub.add_flag("--overwrite", args->overwrite, "replace an existing dataset in --out");
-      return [args]() { return RunRecord(*args); };
+      return [args, frames]() {
+        RequireAtLeast(frames, args->frames, 1, "record");
+        return RunRecord(*args);
+      };
     });
 
 }  // namespace

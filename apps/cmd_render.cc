@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "apps/command.h"
+#include "apps/option_checks.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/rng.h"
@@ -259,10 +260,13 @@ const CommandRegistrar kRender(
       auto opts = std::make_shared<RenderOptions>();
       sub.add_option("--scenario", opts->scenario, "render scenario YAML (see sim/optics/examples/)")->required();
       sub.add_option("--out", opts->out, "output folder (created)")->required();
-      sub.add_option("--frames", opts->frames, "number of frames or samples (overrides the scenario)");
+      const auto* frames = sub.add_option("--frames", opts->frames, "number of frames or samples (overrides the scenario)");
       sub.add_option("--set", opts->sets, "override a scenario key, key.path=value (repeatable)");
       sub.add_flag("--preview", opts->preview, "also write 8-bit contrast-stretched previews");
-      return [opts]() { return RunRender(*opts); };
+      return [opts, frames]() {
+        RequireAtLeast(frames, opts->frames, 1, "render");
+        return RunRender(*opts);
+      };
     });
 
 }  // namespace

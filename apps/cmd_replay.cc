@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "apps/option_checks.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
@@ -280,9 +281,13 @@ const CommandRegistrar kReplay(
                    "feed the detections to the endpoint follower; log its joint speed references in follower.csv");
       sub.add_flag("--exact-crlb", args->exact_crlb, "exact Poisson x Gaussian CRLB (slow) instead of shifted Poisson");
       sub.add_option("--follower-config", args->follower_config, "YAML EndpointFollower params");
-      sub.add_option("--theta2-deg", args->theta2_deg, "joint-2 angle for the follower when the source has no theta2_rad")
-          ->capture_default_str();
-      return [args]() { return RunReplay(*args); };
+      const auto* theta2 =
+          sub.add_option("--theta2-deg", args->theta2_deg, "joint-2 angle for the follower when the source has no theta2_rad")
+              ->capture_default_str();
+      return [args, theta2]() {
+        RequireFiniteOption(theta2, args->theta2_deg, "replay");
+        return RunReplay(*args);
+      };
     });
 
 }  // namespace

@@ -511,6 +511,40 @@ TEST(Cli, ThreadCountsAreCappedOrRejected) {
   EXPECT_FALSE(fs::exists(dir + "/paper"));
 }
 
+// option values that would be silently ignored or nonsensical: exit 2 naming the option
+TEST(Cli, BadOptionValuesExitTwoNamingTheOption) {
+  const std::string dir = FreshDir("cli_options_" + std::to_string(::getpid()));
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  ASSERT_EQ(Cli("record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/ds' --frames 1").code, 0);
+  const std::string scenarios = std::string(BEAMGUIDE_SOURCE_DIR) + "/sim/loop/scenarios/";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/r0' --frames 0",
+       "record: --frames must be >= 1 (got 0)"},
+      {"record --scenario '" + dir + "/sweep.yaml' --out '" + dir + "/r1' --frames -1",
+       "record: --frames must be >= 1 (got -1)"},
+      {"bench --synthetic '" + dir + "/sweep.yaml' --out '" + dir + "/b0' --no-plots --frames 0",
+       "bench: --frames must be >= 1 (got 0)"},
+      {"render --scenario '" + std::string(BEAMGUIDE_SOURCE_DIR) + "/sim/optics/examples/render_camera.yaml' --out '" + dir +
+           "/render' --frames -1",
+       "render: --frames must be >= 1 (got -1)"},
+      {"bench --dataset '" + dir + "/ds' --out '" + dir + "/b1' --no-plots --detectors cog,blob,cog",
+       "bench: --detectors lists 'cog' twice"},
+      {"identify '" + scenarios + "tracking_improved_across.yaml' --no-plots --out '" + dir + "/id' --delay-s -1",
+       "identify: --delay-s must be a finite number >= 0 (got -1)"},
+      {"identify '" + scenarios + "tracking_improved_across.yaml' --no-plots --out '" + dir + "/id' --delay-s nan",
+       "identify: --delay-s must be a finite number >= 0 (got nan)"},
+      {"replay '" + dir + "/ds' --out '" + dir + "/f' --quiet --follower --theta2-deg nan",
+       "replay: --theta2-deg must be a finite number (got nan)"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = Cli(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find("beamguide: configuration error: " + message), std::string::npos) << args << "\n" << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/r0"));
+  EXPECT_FALSE(fs::exists(dir + "/id"));
+}
+
 TEST(Cli, BenchTableIsReproducibleWithTheSameSeed) {
   const std::string dir = FreshDir("cli_bench");
   WriteText(dir + "/sweep.yaml", kSmallSweep);
