@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <system_error>
 
@@ -26,7 +28,15 @@ TEST(StartThreads, StartsAndCapsWorkers) {
 // starts far too many workers that wait for `stop`: exits 0 if the error came
 // back as std::system_error with every started worker joined.
 [[noreturn]] void StartTooManyThreads() {
-  const rlimit limit{512u << 20, 512u << 20};  // 512 MiB: well under a thousand 8 MiB stacks
+  // what the process maps now, plus 256 MiB: room for a few dozen 8 MiB stacks
+  std::size_t pages = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%zu", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  if (pages == 0) std::_Exit(2);
+  const rlim_t bytes = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (256u << 20);
+  const rlimit limit{bytes, bytes};
   if (::setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(2);
   std::atomic<bool> stopping{false};
   std::atomic<int> left{0};
