@@ -14,6 +14,7 @@
 
 #include "beamguide/common/rng.h"
 #include "tests/vision/synthetic_spot.h"
+#include "beamguide/vision/acquisition.h"
 #include "beamguide/vision/gauss_mle.h"
 #include "beamguide/vision/spot_detector.h"
 
@@ -110,12 +111,37 @@ void BM_GaussMleFit(benchmark::State& state) {
   state.counters["converged_fraction"] = benchmark::Counter(double(converged) / double(state.iterations()));
 }
 
+// The acquisition pass on a whole frame: a 1280x960 16-bit frame with a
+// sigma 1.5 px spot (where the scale-space search must not miss a small spot),
+// and with a sigma 40 px beam.
+void BM_Acquire(benchmark::State& state, double sigma) {
+  beamguide::Rng rng(12);
+  bv::testing::FrameSpec fs;
+  fs.width = 1280;
+  fs.height = 960;
+  bv::testing::SpotSpec s;
+  s.u_px = 700.3;
+  s.v_px = 420.8;
+  s.sigma_px = sigma;
+  s.signal_e = 2e3 * sigma * sigma;
+  const bv::ImageFrame f = bv::testing::RenderFrame(fs, {s}, rng);
+  int found = 0;
+  for (auto _ : state) {
+    const bv::SpotAcquisition a = bv::AcquireSpot(f);
+    found += a.found;
+    benchmark::DoNotOptimize(a);
+  }
+  state.counters["found_fraction"] = benchmark::Counter(double(found) / double(state.iterations()));
+}
+
 const int kRegistered = [] {
   for (const std::string& name : bv::SpotDetectorNames()) {
     benchmark::RegisterBenchmark(("Detect/" + name).c_str(), BM_Detector, name, false)->Unit(benchmark::kMicrosecond);
   }
   benchmark::RegisterBenchmark("Corner/cog", BM_Detector, std::string("cog"), true)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("GaussMleFit/11x11", BM_GaussMleFit)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Acquire/1280x960/sigma1.5", BM_Acquire, 1.5)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("Acquire/1280x960/sigma40", BM_Acquire, 40.0)->Unit(benchmark::kMicrosecond);
   return 0;
 }();
 

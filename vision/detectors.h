@@ -23,6 +23,7 @@
 // Loss detection order: no spot, on the border, ambiguous, saturated, found.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "beamguide/vision/spot_detector.h"
@@ -315,6 +316,67 @@ class VpDot2Detector : public SpotDetector {
   Params params_;
   CameraModel camera_;
   std::unique_ptr<Impl> impl_;
+};
+
+// iso11146: the ISO 11146-1/-3 second-moment beam centre and D4sigma widths
+// (vision/beam_moments.h), as beam profilers report them: a background plane
+// fitted outside the beam and removed, then centre and second moments over an
+// integration area of area_factor (3) times the beam diameters, iterated to
+// convergence (pixels above the background by nT noise sigmas, ISO 11146-3's
+// approximation method). Acquired in the whole frame (vision/acquisition.h: found when
+// its SNR reaches detect_sigmas); while it holds the beam, each frame starts
+// from the last answer. Reports the D4sigma diameters, ellipticity (through
+// d_minor / d_major) and orientation; on_border when the integration area
+// leaves the frame, saturated when a pixel in it is at full scale, ambiguous
+// when the acquisition sees a second candidate above ambiguous_ratio of the
+// spot's SNR away from it.
+class Iso11146Detector : public SpotDetector {
+ public:
+  struct Params {
+    // the sensor model, as the other detectors take it: the shot-noise term of
+    // the covariance and the signal in electrons (the offset drops out with the
+    // background), a floor under the measured pixel noise
+    double gain_e_per_adu = 1.0;
+    double offset_adu = 0.0;
+    double read_noise_e = 2.0;
+    double saturation_adu = 0.0;   // 0: 2^bit_depth - 1
+    double detect_sigmas = 6.0;
+    double ambiguous_ratio = 0.6;  // a second candidate this strong elsewhere: ambiguous
+    double area_factor = 3.0;      // integration area / beam diameter (ISO 11146: 3)
+    // ISO 11146-3 background: the approximation method subtracts nT pixel
+    // noise sigmas and clips at zero (robust on real frames); 0 selects the
+    // statistical method (negative values kept)
+    double noise_threshold_sigmas = 3.0;
+    int max_iterations = 20;
+    double tolerance_px = 0.01;
+    int background_tiles = 16;
+    template <class V>
+    void VisitFields(V& v) {
+      v("gain_e_per_adu", gain_e_per_adu);
+      v("offset_adu", offset_adu);
+      v("read_noise_e", read_noise_e);
+      v("saturation_adu", saturation_adu);
+      v("detect_sigmas", detect_sigmas);
+      v("ambiguous_ratio", ambiguous_ratio);
+      v("area_factor", area_factor);
+      v("noise_threshold_sigmas", noise_threshold_sigmas);
+      v("max_iterations", max_iterations);
+      v("tolerance_px", tolerance_px);
+      v("background_tiles", background_tiles);
+    }
+    void Validate() const;
+  };
+  Iso11146Detector(const Params& params, const CameraModel& camera);
+  ~Iso11146Detector() override;
+  SpotMeasurement Detect(const ImageFrame& frame) override;
+  void Reset() override;
+  std::string name() const override { return "iso11146"; }
+
+ private:
+  struct Track;
+  Params params_;
+  CameraModel camera_;
+  std::unique_ptr<Track> track_;
 };
 
 }  // namespace beamguide::vision

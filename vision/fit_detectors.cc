@@ -45,6 +45,9 @@ SpotMeasurement GaussMleDetector::Detect(const ImageFrame& frame) {
   pb.x0 = core.x0;
   pb.y0 = core.y0;
   pb.read_noise_e = params_.read_noise_e;
+  if (core.status == SpotStatus::kSaturated) {
+    pb.saturation_e = (detail::SaturationLevel(params_, frame) - params_.offset_adu) * params_.gain_e_per_adu;
+  }
   pb.fit_sigma = params_.fit_sigma;
   pb.max_iterations = params_.max_iterations;
   pb.tolerance_px = params_.tolerance_px;

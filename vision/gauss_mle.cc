@@ -66,6 +66,9 @@ GaussFitResult Fit(const GaussFitProblem& p) {
       const double ey = ay.e[size_t(y)], dey = ay.de[size_t(y)], dsy = NP == 5 ? ay.ds[size_t(y)] : 0.0;
       const double* row = p.data_e + static_cast<size_t>(y) * static_cast<size_t>(w);
       for (int x = 0; x < w; ++x) {
+        // a pixel at full scale says only "at least this much": left out
+        // of the likelihood (censored) rather than fitted as a clipped value
+        if (row[x] >= p.saturation_e) continue;
         const double ex = ax.e[size_t(x)];
         const double mu = std::max(b + n * ex * ey + rn2, 1e-6);
         const double d = std::max(row[x] + rn2, 0.0);

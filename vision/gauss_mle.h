@@ -6,6 +6,7 @@
 // information at the estimate. Used by GaussMleDetector; exposed for benchmarks.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 namespace beamguide::vision {
@@ -17,6 +18,9 @@ struct GaussFitProblem {
   int x0 = 0;  // pixel coordinates of data_e[0]
   int y0 = 0;
   double read_noise_e = 2.0;
+  // pixels at or above this (electrons) are left out of the likelihood: a
+  // saturated pixel only bounds its value from below
+  double saturation_e = std::numeric_limits<double>::infinity();
   bool fit_sigma = false;
   int max_iterations = 20;
   double tolerance_px = 1e-4;

@@ -30,6 +30,16 @@ struct SpotMeasurement {
   double cov_xx_m2 = 0.0;    // covariance of (x_m, y_m), metres^2 (PSD / quad cell too)
   double cov_xy_m2 = 0.0;
   double cov_yy_m2 = 0.0;
+  // ISO 11146 D4sigma beam diameters and the major axis' angle from +u toward
+  // +v (iso11146 only; 0 from the other detectors)
+  double d_major_px = 0.0;
+  double d_minor_px = 0.0;
+  double orientation_rad = 0.0;
+  // What the detector was sized for: the acquisition's spot scale (Gaussian
+  // sigma, px; 0 when the detector ran with fixed parameters) and the box
+  // binning applied to the frame before it ran (1: none).
+  double scale_px = 0.0;
+  int binning = 1;
 
   bool found() const { return status == SpotStatus::kFound; }
 };

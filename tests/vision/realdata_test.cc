@@ -137,6 +137,7 @@ TEST(RealData, DetectorsAgree) {
     std::vector<std::pair<std::string, SpotMeasurement>> found;
     std::string line;
     for (const auto& name : SpotDetectorNames()) {
+      if (name == "iso11146") continue;  // scales itself; the test below holds it to the reference
       auto det = MakeSpotDetector(name, Scaled(name, iso.sigma), camera);
       const SpotMeasurement m = det->Detect(f);
       char buf[96];
@@ -188,6 +189,94 @@ TEST(RealData, DetectorsAgree) {
   // fixed-pattern structure pull it away; the rest must agree
   std::printf("ISO 11146 agrees on %d of %d frames\n", iso_agree, frames_with_claims);
   EXPECT_GE(iso_agree, frames_with_claims - 4);
+}
+
+// An independent ISO 11146 reference (not vision/beam_moments.h), after
+// ISO 11146-3's approximation method as beam profilers apply it: background
+// mean and noise from the frame's outer 5% margin, pixels counted above mean
+// + 3 noise, centre and second moments over +-1.5 D4sigma (three diameters
+// wide) iterated from the brightest 9x9-blurred pixel.
+struct IsoReference {
+  double u = 0.0, v = 0.0, d4sigma = 0.0;
+};
+
+IsoReference IndependentIso(const cv::Mat& img) {
+  double s0 = 0, s1 = 0, s2 = 0;
+  const int mx = std::max(1, img.cols / 20), my = std::max(1, img.rows / 20);
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      if (x < mx || y < my || x >= img.cols - mx || y >= img.rows - my) {
+        const double a = img.at<std::uint8_t>(y, x);
+        s0 += 1;
+        s1 += a;
+        s2 += a * a;
+      }
+    }
+  }
+  const double mean = s1 / s0, sd = std::sqrt(std::max(0.0, s2 / s0 - mean * mean));
+  const double floor = mean + 3.0 * sd;
+  cv::Mat blurred;
+  cv::blur(img, blurred, cv::Size(9, 9));
+  cv::Point at;
+  cv::minMaxLoc(blurred, nullptr, nullptr, nullptr, &at);
+  IsoReference r{double(at.x), double(at.y), 0.0};
+  double du = std::min(img.cols, img.rows) / 3.0, dv = du;  // start: the area is the frame
+  for (int it = 0; it < 50; ++it) {
+    const int x0 = std::max(0, int(r.u - 1.5 * du)), x1 = std::min(img.cols - 1, int(r.u + 1.5 * du));
+    const int y0 = std::max(0, int(r.v - 1.5 * dv)), y1 = std::min(img.rows - 1, int(r.v + 1.5 * dv));
+    double s = 0, su = 0, sv = 0, suu = 0, svv = 0;
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const double a = std::max(0.0, img.at<std::uint8_t>(y, x) - floor);
+        s += a;
+        su += a * x;
+        sv += a * y;
+        suu += a * x * x;
+        svv += a * y * y;
+      }
+    }
+    if (!(s > 0)) break;
+    r.u = su / s;
+    r.v = sv / s;
+    du = 4.0 * std::sqrt(std::max(0.25, suu / s - r.u * r.u));
+    dv = 4.0 * std::sqrt(std::max(0.25, svv / s - r.v * r.v));
+  }
+  r.d4sigma = std::sqrt(du * dv);
+  return r;
+}
+
+// With default parameters, each of cog, gauss-mle, blob, vpdot2 and iso11146
+// finds the spot in at least 95% of the real frames and agrees with the
+// independent ISO 11146 centroid within max(1 px, 5% of its D4sigma diameter)
+// on every frame where it reports one.
+TEST(RealData, DefaultsFindTheSpotAndAgreeWithIso11146) {
+  const CameraModel camera{CameraModel::Params{}};
+  const auto files = AllFiles();
+  ASSERT_GE(files.size(), 50u);
+  for (const std::string name : {"cog", "gauss-mle", "blob", "vpdot2", "iso11146"}) {
+    int found = 0;
+    double worst = 0.0;
+    for (const fs::path& p : files) {
+      const ImageFrame f = Load(p);
+      const IsoReference ref = IndependentIso(f.image);
+      auto det = MakeSpotDetector(name, camera);  // a new detector: every frame is an acquisition
+      const SpotMeasurement m = det->Detect(f);
+      const std::string what = name + " on " + p.parent_path().filename().string() + "/" + p.filename().string();
+      if (!m.found()) {
+        std::printf("  %s: %s\n", what.c_str(), ToString(m.status));
+        continue;
+      }
+      ++found;
+      const double tol = std::max(1.0, 0.05 * ref.d4sigma);
+      const double d = std::hypot(m.u_px - ref.u, m.v_px - ref.v);
+      EXPECT_LE(d, tol) << what << ": (" << m.u_px << ", " << m.v_px << ") vs ISO (" << ref.u << ", " << ref.v
+                        << "), D4sigma " << ref.d4sigma;
+      worst = std::max(worst, d / tol);
+    }
+    std::printf("%s: found in %d of %zu frames; worst distance to ISO 11146 %.2f of the tolerance\n", name.c_str(),
+                found, files.size(), worst);
+    EXPECT_GE(found, static_cast<int>(std::ceil(0.95 * double(files.size())))) << name;
+  }
 }
 
 }  // namespace
