@@ -39,6 +39,9 @@ Candidate BestOnLevel(const cv::Mat& level_img, const BackgroundPlane& b, double
     const bool row_excluded = exclude_half >= 0 && std::abs(y - ey) <= exclude_half;
     for (int x = 0; x + 1 < w; ++x) {
       if (row_excluded && std::abs(x - ex) <= exclude_half) continue;
+      // on coarse levels a candidate keeps a level pixel from the border,
+      // where the background model extrapolates
+      if (c > 1 && (x == 0 || y == 0 || x + 2 >= w || y + 2 >= h)) continue;
       const double s = std::min({p[x], p[x + 1], q[x]}) - (row_bg + col[static_cast<std::size_t>(x)]);
       if (s > best.snr) {
         best.snr = s;
@@ -47,7 +50,9 @@ Candidate BestOnLevel(const cv::Mat& level_img, const BackgroundPlane& b, double
       }
     }
   }
-  best.snr = best.snr * c / noise;
+  // a level-c pixel averages c^2 pixels (noise / c), but the background
+  // model's own error does not average away
+  best.snr = best.snr / std::sqrt(noise * noise / (c * c) + b.residual_adu * b.residual_adu);
   return best;
 }
 
@@ -189,7 +194,7 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
   const BackgroundPlane plane = FitBackgroundPlane(img, params.background_tiles);
 
   // the levels: the frame itself, its hot-pixel-proof halving, then 2x2
-  // averages while at least 8 px remain
+  // averages while at least 16 px remain
   std::vector<cv::Mat> levels{img}, scored{img};
   std::vector<int> factors{1};
   if (img.cols >= 16 && img.rows >= 16) {
@@ -202,7 +207,7 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
     else HotProofHalf<std::uint16_t>(img, scored.back());
     factors.push_back(2);
   }
-  while (levels.size() > 1 && levels.back().cols >= 16 && levels.back().rows >= 16) {
+  while (levels.size() > 1 && levels.back().cols >= 32 && levels.back().rows >= 32) {
     const cv::Size size(levels.back().cols / 2, levels.back().rows / 2);
     cv::Mat next, next_scored;
     cv::resize(levels.back(), next, size, 0, 0, cv::INTER_AREA);
@@ -268,7 +273,7 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
   }
   // the strongest candidate outside the spot's +-3 FWHM (a second spot, a reflection)
   if (params.find_second) {
-    const double exclude = 7.0 * a.sigma_px + 2.0;
+    const double exclude = 7.0 * a.sigma_px + 2.0;  // +-3 FWHM
     for (std::size_t k2 = 1; k2 < levels.size(); ++k2) {
       const int c = factors[k2];
       const int ex = static_cast<int>(a.u_px / c), ey = static_cast<int>(a.v_px / c);
@@ -285,8 +290,9 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
       }
     }
   }
-  // the background refitted outside the beam (+-3 FWHM and a margin)
-  a.background = FitBackgroundPlane(img, params.background_tiles, a.u_px, a.v_px, 7.0 * a.sigma_px + 2.0 * a.level);
+  // the background refitted outside the beam (+-4.5 sigma, where a Gaussian
+  // is down to 4e-5 of its peak, and a margin)
+  a.background = FitBackgroundPlane(img, params.background_tiles, a.u_px, a.v_px, 4.5 * a.sigma_px + 2.0 * a.level);
   const int reach = static_cast<int>(std::ceil(3.0 * a.sigma_px)) + 1;
   const int x0 = std::clamp(static_cast<int>(a.u_px) - reach, 0, img.cols - 1);
   const int x1 = std::clamp(static_cast<int>(a.u_px) + reach, 0, img.cols - 1);

@@ -8,9 +8,10 @@
 //  2. a scale-space candidate search: the frame and its 2x, 4x, ... binned
 //     levels (the first halving drops each 2x2 block's brightest pixel, so hot
 //     pixels never add up on coarse levels), each scored with the
-//     hot-pixel-proof min(p, p right, p below)
-//     minus the background; a level-c pixel averages c^2 pixels, so its noise
-//     is noise / c and its SNR is excess c / noise. The best SNR over all
+//     hot-pixel-proof min(p, p right, p below) minus the background; a
+//     level-c pixel averages c^2 pixels, so its noise is
+//     sqrt(noise^2 / c^2 + r^2), r the background model's own scatter, which
+//     does not average away. The best SNR over all
 //     levels picks the candidate (a matched filter over box sizes: a spot of
 //     sigma s scores best near c ~ 2 s; a hot pixel never);
 //  3. the spot's scale from its half-maximum region on the winning level (4-

@@ -102,6 +102,8 @@ void AdaptiveScaleDetector::Reset() {
   binning_ = 1;
   scale_px_ = 0.0;
   sigma_ref_px_ = 0.0;
+  last_acquisition_empty_ = false;
+  frames_since_acquisition_ = 0;
 }
 
 SpotDetector& AdaptiveScaleDetector::BinnedDetector(int b, double divisor, double sigma_b) {
@@ -168,7 +170,19 @@ SpotMeasurement AdaptiveScaleDetector::Detect(const ImageFrame& frame) {
                            (m.sigma_px < 1.6 * sigma_ref_px_ && m.sigma_px > sigma_ref_px_ / 1.6);
     if (held && same_size) return m;
   }
+  // nothing seen at the last acquisition: between acquisitions (every
+  // kAcquireEvery frames) the detector runs as it is, and a spot it sees is
+  // sized by an acquisition in that same frame
+  if (!tracking_ && last_acquisition_empty_ && frames_since_acquisition_ + 1 < kAcquireEvery) {
+    SpotMeasurement m = RunAt(frame, 1);
+    if (!(m.found() || m.status == SpotStatus::kSaturated)) {
+      ++frames_since_acquisition_;
+      return m;
+    }
+  }
   const SpotAcquisition a = AcquireSpot(frame);
+  frames_since_acquisition_ = 0;
+  last_acquisition_empty_ = !a.found;
   int b = 1;
   if (a.found) {
     const int largest = std::max(1, std::min(frame.image.cols, frame.image.rows) / 16);

@@ -24,7 +24,9 @@
 // Acquisition runs on the first frame, after a frame without a spot, and when
 // the detector's own size estimate leaves [1/1.6, 1.6] times the one it had at
 // acquisition; otherwise (tracking) the detector runs directly at the
-// resolved binning.
+// resolved binning. While the beam is gone (the last acquisition found
+// nothing) it runs on every kAcquireEvery-th frame, or as soon as the
+// unbinned detector sees a spot: a loss costs the closed loop little.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -61,6 +63,8 @@ class AdaptiveScaleDetector : public SpotDetector {
 
   // The closed loop's spot sigma, which most detectors' defaults are made for.
   static constexpr double kDesignSigmaPx = 1.5;
+  // While nothing is seen, the acquisition runs on every kAcquireEvery-th frame.
+  static constexpr int kAcquireEvery = 8;
 
  private:
   SpotMeasurement RunAt(const ImageFrame& frame, int b);
@@ -80,6 +84,8 @@ class AdaptiveScaleDetector : public SpotDetector {
   int binning_ = 1;
   double scale_px_ = 0.0;
   double sigma_ref_px_ = 0.0;
+  bool last_acquisition_empty_ = false;
+  int frames_since_acquisition_ = 0;
   BackgroundPlane tilt_;  // the last acquisition's background plane, flattened away before binning
   ImageFrame binned_frame_;
 };

@@ -18,15 +18,17 @@ double Median(std::vector<double>& values) {
 
 template <class T>
 double NoiseT(const cv::Mat& m) {
-  // about 64 rows, about 256 differences each
-  std::vector<double> diffs;
-  const int row_step = std::max(1, m.rows / 64);
-  const int col_step = std::max(1, (m.cols - 1) / 256);
+  // about 32 rows, about 64 differences each
+  thread_local std::vector<double> diffs;
+  diffs.clear();
+  const int row_step = std::max(1, m.rows / 32);
+  const int col_step = std::max(1, (m.cols - 1) / 64);
   for (int y = 0; y < m.rows; y += row_step) {
     const T* p = m.ptr<T>(y);
     for (int x = 0; x + 1 < m.cols; x += col_step) diffs.push_back(std::fabs(double(p[x + 1]) - double(p[x])));
   }
-  std::vector<double> work = diffs;
+  thread_local std::vector<double> work;
+  work = diffs;
   const double mad = Median(work);
   // the RMS of the differences inside a robust range: on integer data with a
   // noise below ~1 ADU the MAD itself is quantised (0 or 1)
@@ -50,7 +52,7 @@ double NoiseT(const cv::Mat& m) {
 template <class T>
 double TileLevel(const cv::Mat& m, int x0, int y0, int x1, int y1) {
   std::vector<double> s;
-  const int step = std::max(1, static_cast<int>(std::sqrt(double(x1 - x0) * double(y1 - y0) / 256.0)));
+  const int step = std::max(1, static_cast<int>(std::sqrt(double(x1 - x0) * double(y1 - y0) / 64.0)));
   for (int y = y0; y < y1; y += step) {
     const T* p = m.ptr<T>(y);
     for (int x = x0; x < x1; x += step) s.push_back(p[x]);
@@ -125,20 +127,29 @@ double Interp(const std::vector<double>& xs, const std::vector<double>& ys, doub
 
 template <class T>
 BackgroundPlane PlaneT(const cv::Mat& m, int tiles, double u, double v, double exclude) {
-  const int nu = std::max(1, std::min(tiles, m.cols / 4)), nv = std::max(1, std::min(tiles, m.rows / 4));
+  // at most `tiles` per side, and tiles of at least 32 px (a small frame's
+  // background is one plane and a few tiles; a 4k frame's stripes need the finer grid)
+  const int nu = std::clamp(std::min(tiles, m.cols / 32), 1, std::max(1, m.cols / 4));
+  const int nv = std::clamp(std::min(tiles, m.rows / 32), 1, std::max(1, m.rows / 4));
   std::vector<Tile> grid;
   for (int j = 0; j < nv; ++j) {
     for (int i = 0; i < nu; ++i) {
       const int x0 = i * m.cols / nu, x1 = (i + 1) * m.cols / nu;
       const int y0 = j * m.rows / nv, y1 = (j + 1) * m.rows / nv;
-      Tile t{0.5 * (x0 + x1 - 1), 0.5 * (y0 + y1 - 1), TileLevel<T>(m, x0, y0, x1, y1), true};
-      if (exclude > 0.0) {
-        // the tile's nearest point to (u, v)
-        const double du = std::max({x0 - u, 0.0, u - (x1 - 1)}), dv = std::max({y0 - v, 0.0, v - (y1 - 1)});
-        if (du * du + dv * dv < exclude * exclude) t.use = false;
-      }
-      grid.push_back(t);
+      grid.push_back({0.5 * (x0 + x1 - 1), 0.5 * (y0 + y1 - 1), TileLevel<T>(m, x0, y0, x1, y1), true});
     }
+  }
+  // leave out the tiles near (u, v); where that would leave fewer than 4 (a
+  // large beam in a small frame) the radius shrinks until 4 remain
+  const double half_u = 0.5 * m.cols / nu, half_v = 0.5 * m.rows / nv;
+  for (double radius = exclude; radius > 0.0; radius *= 0.8) {
+    int kept = 0;
+    for (Tile& t : grid) {
+      const double du = std::max(0.0, std::fabs(t.u - u) - half_u), dv = std::max(0.0, std::fabs(t.v - v) - half_v);
+      t.use = du * du + dv * dv >= radius * radius;
+      kept += t.use;
+    }
+    if (kept >= std::min<int>(4, static_cast<int>(grid.size()))) break;
   }
   if (std::none_of(grid.begin(), grid.end(), [](const Tile& t) { return t.use; })) {
     for (Tile& t : grid) t.use = true;  // the spot covers the frame: the best there is
@@ -186,6 +197,17 @@ BackgroundPlane PlaneT(const cv::Mat& m, int tiles, double u, double v, double e
       }
       plane.row_adu[static_cast<std::size_t>(j)] = r.size() >= 2 ? Median(r) : 0.0;
     }
+  }
+  // how well the model holds between tiles: the robust scatter of the used
+  // tiles about it (their own noise included)
+  {
+    std::vector<double> dev;
+    for (std::size_t k = 0; k < usable.size(); ++k) {
+      if (!usable[k].use) continue;
+      const int i = static_cast<int>(k) % nu, j = static_cast<int>(k) / nu;
+      dev.push_back(std::fabs(res[k] - plane.col_adu[static_cast<std::size_t>(i)] - plane.row_adu[static_cast<std::size_t>(j)]));
+    }
+    plane.residual_adu = dev.size() >= 4 ? 1.4826 * Median(dev) : 0.0;
   }
   for (int i = 0; i < nu; ++i) plane.col_u_px.push_back(usable[static_cast<std::size_t>(i)].u);
   for (int j = 0; j < nv; ++j) plane.row_v_px.push_back(usable[static_cast<std::size_t>(j * nu)].v);

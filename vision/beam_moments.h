@@ -38,6 +38,9 @@ struct BackgroundPlane {
   std::vector<double> col_adu, col_u_px;  // residual per tile column, at the columns' centres
   std::vector<double> row_adu, row_v_px;
   double scale = 1.0, offset = 0.0;
+  // robust scatter of the tile levels about the model, ADU: how far the
+  // model can be off over a region (it does not average down with area)
+  double residual_adu = 0.0;
 
   double At(double u, double v) const;
   // The same background in the coordinates of a level binned by c (pixel j
