@@ -60,17 +60,22 @@ Candidate BestOnLevel(const cv::Mat& level_img, const BackgroundPlane& b, double
 // lowest pixels (a hot pixel, or one of a hot pair, drops out; a spot loses
 // a little of its peak). The coarser levels average this one, so scattered
 // hot pixels never add up into a coarse "spot".
+// `mean` gets the plain 2x2 means (for measuring), in the same pass.
 template <class T>
-void HotProofHalf(const cv::Mat& in, cv::Mat& out) {
+void HotProofHalf(const cv::Mat& in, cv::Mat& out, cv::Mat& mean) {
   const int w = in.cols / 2, h = in.rows / 2;
   out.create(h, w, CV_32F);
+  mean.create(h, w, CV_32F);
   for (int y = 0; y < h; ++y) {
     const T* p = in.ptr<T>(2 * y);
     const T* q = in.ptr<T>(2 * y + 1);
     float* o = out.ptr<float>(y);
+    float* m = mean.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const float a = p[2 * x], b = p[2 * x + 1], c = q[2 * x], d = q[2 * x + 1];
-      o[x] = (a + b + c + d - std::max(std::max(a, b), std::max(c, d))) * (1.0f / 3.0f);
+      const float sum = a + b + c + d;
+      o[x] = (sum - std::max(std::max(a, b), std::max(c, d))) * (1.0f / 3.0f);
+      m[x] = 0.25f * sum;
     }
   }
 }
@@ -198,13 +203,10 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
   std::vector<cv::Mat> levels{img}, scored{img};
   std::vector<int> factors{1};
   if (img.cols >= 16 && img.rows >= 16) {
-    cv::Mat half;
-    cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
     levels.emplace_back();
-    half.convertTo(levels.back(), CV_32F);
     scored.emplace_back();
-    if (img.depth() == CV_8U) HotProofHalf<std::uint8_t>(img, scored.back());
-    else HotProofHalf<std::uint16_t>(img, scored.back());
+    if (img.depth() == CV_8U) HotProofHalf<std::uint8_t>(img, scored.back(), levels.back());
+    else HotProofHalf<std::uint16_t>(img, scored.back(), levels.back());
     factors.push_back(2);
   }
   while (levels.size() > 1 && levels.back().cols >= 32 && levels.back().rows >= 32) {
