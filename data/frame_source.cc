@@ -514,9 +514,9 @@ class VideoSource final : public FrameSource {
   bool Read(FrameRecord& out) {
     for (;;) {
       cv::Mat raw;
-      const double t_ms = capture_.get(cv::CAP_PROP_POS_MSEC);
       if (!capture_.read(raw) || raw.empty()) return false;
       const std::int64_t index = index_++;
+      const double time_s = TimeOfFrameRead(index);
       std::string reason;
       cv::Mat img = ToGrey(raw, reason);
       const std::string name = info_.path + " frame " + std::to_string(index);
@@ -531,7 +531,7 @@ class VideoSource final : public FrameSource {
       FrameRecord rec;
       rec.frame.image = img.isContinuous() ? img : img.clone();
       rec.frame.index = index;
-      rec.frame.time_s = t_ms / 1000.0;
+      rec.frame.time_s = time_s;
       rec.frame.bit_depth = img.depth() == CV_16U ? 16 : 8;
       rec.file = name;
       out = std::move(rec);
@@ -539,8 +539,22 @@ class VideoSource final : public FrameSource {
     }
   }
 
+  // The decoder's timestamp of the frame just read (asked after read(): before
+  // it, the position is that of the previous frame); index / fps when the
+  // decoder gives none or one that does not increase.
+  double TimeOfFrameRead(std::int64_t index) {
+    const double t_s = capture_.get(cv::CAP_PROP_POS_MSEC) / 1000.0;
+    const bool usable = std::isfinite(t_s) && t_s >= 0.0 && (index == 0 || t_s > last_time_s_);
+    const double fps = capture_.get(cv::CAP_PROP_FPS);
+    double time_s = t_s;
+    if (!usable) time_s = std::isfinite(fps) && fps > 0.0 ? static_cast<double>(index) / fps : 0.0;
+    last_time_s_ = time_s;
+    return time_s;
+  }
+
   cv::VideoCapture capture_;
   std::int64_t index_ = 0;
+  double last_time_s_ = 0.0;
   FrameRecord first_;
   bool have_first_ = false;
 };

@@ -261,6 +261,11 @@ TEST(Video, ReadsFramesAsGrey) {
   EXPECT_EQ(all[3].frame.image.type(), CV_8UC1);
   EXPECT_EQ(all[3].frame.image.cols, 64);
   EXPECT_NEAR(all[3].frame.image.at<std::uint8_t>(10, 10), 60, 3);
+  // frame k was shown at k / fps (25 fps): no frame shares the time of the one before it
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(all[k].frame.index, static_cast<std::int64_t>(k));
+    EXPECT_NEAR(all[k].frame.time_s, static_cast<double>(k) / 25.0, 1e-6) << "frame " << k;
+  }
   WriteText(dir + "/broken.avi", "not a video");
   EXPECT_NE(ErrorOf(dir + "/broken.avi").find("cannot open as a video"), std::string::npos);
 }
