@@ -6,6 +6,9 @@
 // With --follower the detections also drive control::EndpointFollower (Eq. 1)
 // frame by frame, and follower.csv logs the joint speed references it would
 // have sent (theta2 from a dataset's theta2_rad column, else --theta2-deg).
+// Frame times come from the source (a dataset's time_s, a video's timestamps;
+// an image folder has none: 0) or, with --fps / --frame-period-s, from the
+// frame index; the summary and stats.json say which ("time base").
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <yaml-cpp/yaml.h>
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
@@ -49,7 +53,30 @@ struct ReplayArgs {
   std::string follower_config;
   double theta2_deg = 90.0;
   bool exact_crlb = false;
+  double fps = 0.0;             // > 0: frame k at k / fps
+  double frame_period_s = 0.0;  // > 0: frame k at k * frame_period_s
 };
+
+// Where each frame's time_s comes from: the source's own timestamps, or the
+// frame index times a period given on the command line.
+struct TimeBase {
+  double period_s = 0.0;  // > 0: time_s = index * period_s, replacing the source's
+  std::string text;       // as reported: "file timestamps", "--fps 100", "none (time_s = 0)"
+};
+
+std::string NumberText(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+TimeBase ResolveTimeBase(const ReplayArgs& args, const data::SourceInfo& info) {
+  if (args.fps > 0.0) return {1.0 / args.fps, "--fps " + NumberText(args.fps)};
+  if (args.frame_period_s > 0.0) return {args.frame_period_s, "--frame-period-s " + NumberText(args.frame_period_s)};
+  // datasets keep a time_s per frame, videos their decoder's; an image folder has none
+  if (info.kind == "images") return {0.0, "none (time_s = 0)"};
+  return {0.0, "file timestamps"};
+}
 
 // The endpoint follower fed with the replayed detections (--follower).
 class FollowerLog {
@@ -140,6 +167,7 @@ int RunReplay(const ReplayArgs& args) {
     if (!config["read_noise_e"] && info.manifest.read_noise_e > 0.0) config["read_noise_e"] = info.manifest.read_noise_e;
   }
   auto detector = vision::MakeSpotDetector(args.detector, config, camera);
+  const TimeBase time_base = ResolveTimeBase(args, info);
   if (args.follower && args.out.empty()) throw ConfigError("replay: --follower needs --out (it writes follower.csv)");
 
   // outputs: detections.csv.part, renamed when the whole source was read
@@ -168,6 +196,7 @@ int RunReplay(const ReplayArgs& args) {
   auto last_progress = t0;
   try {
     while (source->Next(rec)) {
+      if (time_base.period_s > 0.0) rec.frame.time_s = static_cast<double>(rec.frame.index) * time_base.period_s;
       const auto a = std::chrono::steady_clock::now();
       const vision::SpotMeasurement m = detector->Detect(rec.frame);
       const auto b = std::chrono::steady_clock::now();
@@ -227,6 +256,7 @@ int RunReplay(const ReplayArgs& args) {
   j["skipped_bad_frames"] = source->skipped();
   j["us_per_frame_detect"] = frames ? 1e6 * detect_s / static_cast<double>(frames) : 0.0;
   j["frames_per_s"] = wall_s > 0 ? static_cast<double>(frames) / wall_s : 0.0;
+  j["time_base"] = time_base.text;
   if (any_truth) {
     const vision::AccuracyStats::Summary s = stats.summary();
     j["truth"] = true;
@@ -252,7 +282,7 @@ int RunReplay(const ReplayArgs& args) {
          << " found by " << args.detector;
   if (source->skipped() > 0) report << ", " << source->skipped() << " bad frames skipped";
   report << "; " << j["us_per_frame_detect"].get<double>() << " us/frame detect, "
-         << j["frames_per_s"].get<double>() << " frames/s\n";
+         << j["frames_per_s"].get<double>() << " frames/s; time base: " << time_base.text << "\n";
   if (any_truth) {
     report << "replay: rmse " << j["rmse_px"].get<double>() << " px, bias (" << j["bias_u_px"].get<double>()
            << ", " << j["bias_v_px"].get<double>() << ") px, rmse/crlb " << j["rmse_over_crlb"].get<double>()
@@ -284,8 +314,14 @@ const CommandRegistrar kReplay(
       const auto* theta2 =
           sub.add_option("--theta2-deg", args->theta2_deg, "joint-2 angle for the follower when the source has no theta2_rad")
               ->capture_default_str();
-      return [args, theta2]() {
+      auto* fps = sub.add_option("--fps", args->fps, "frame rate: frame k at k / F s (replaces the source's times)");
+      const auto* period = sub.add_option("--frame-period-s", args->frame_period_s,
+                                          "frame period: frame k at k * T s (replaces the source's times)")
+                               ->excludes(fps);
+      return [args, theta2, fps, period]() {
         RequireFiniteOption(theta2, args->theta2_deg, "replay");
+        RequirePositiveFiniteOption(fps, args->fps, "replay");
+        RequirePositiveFiniteOption(period, args->frame_period_s, "replay");
         return RunReplay(*args);
       };
     });

@@ -30,4 +30,12 @@ inline void RequireFiniteOption(const CLI::Option* option, double value, const s
                     " (got " + got.str() + ")");
 }
 
+// `value` of `option`, if given, must be a finite number > 0.
+inline void RequirePositiveFiniteOption(const CLI::Option* option, double value, const std::string& command) {
+  if (option->count() == 0 || (std::isfinite(value) && value > 0.0)) return;
+  std::ostringstream got;
+  got << value;
+  throw ConfigError(command + ": " + option->get_name() + " must be a finite number > 0 (got " + got.str() + ")");
+}
+
 }  // namespace beamguide::apps

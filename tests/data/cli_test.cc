@@ -140,6 +140,7 @@ TEST(Cli, RecordThenReplayBitForBitWithTheLoopsStatistics) {
   const std::string log = ReadText(dir + "/follow/follower.csv");
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 31);
   EXPECT_EQ(log.substr(0, 24), "frame,time_s,offset_vali");
+  EXPECT_NE(f.out.find("time base: file timestamps"), std::string::npos) << f.out;
   EXPECT_EQ(Cli("replay '" + ds + "' --follower --quiet").code, 2);  // needs --out
 }
 
@@ -487,6 +488,61 @@ TEST(Cli, ReplaysTheRealFramesAsShipped) {
   const Result r = Cli(std::string("replay '") + BEAMGUIDE_SAMPLES_DIR + "/realdata/laserbeamsize-hene' --quiet");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 7);  // header + 6 frames
+}
+
+// the column `name` of a CSV text, as numbers
+std::vector<double> CsvColumn(const std::string& text, const std::string& name) {
+  std::stringstream in(text);
+  std::string line;
+  std::vector<std::string> cells;
+  std::getline(in, line);
+  SplitCsvLine(line, cells);
+  const auto at = std::find(cells.begin(), cells.end(), name);
+  if (at == cells.end()) return {};
+  const std::size_t column = static_cast<std::size_t>(at - cells.begin());
+  std::vector<double> values;
+  while (std::getline(in, line)) {
+    if (!SplitCsvLine(line, cells) || cells.size() <= column) return {};
+    double v = 0.0;
+    values.push_back(ParseDouble(cells[column], v) ? v : std::nan(""));
+  }
+  return values;
+}
+
+// an image folder has no times: --fps or --frame-period-s gives frame k the time k / fps,
+// and the summary says which time base was used
+TEST(Cli, ReplayTimeBaseOfAnImageFolder) {
+  const std::string dir = FreshDir("cli_time_base_" + std::to_string(::getpid()));
+  const std::string hene = std::string("'") + BEAMGUIDE_SAMPLES_DIR + "/realdata/laserbeamsize-hene'";
+  Result r = Cli("replay " + hene + " --out '" + dir + "/none' --follower --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("time base: none (time_s = 0)"), std::string::npos) << r.out;
+  EXPECT_EQ(CsvColumn(ReadText(dir + "/none/follower.csv"), "time_s"), std::vector<double>(6, 0.0));
+
+  r = Cli("replay " + hene + " --out '" + dir + "/fps' --follower --quiet --fps 100");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("time base: --fps 100"), std::string::npos) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(ReadText(dir + "/fps/stats.json"))["time_base"], "--fps 100");
+  const std::vector<double> t = CsvColumn(ReadText(dir + "/fps/follower.csv"), "time_s");
+  ASSERT_EQ(t.size(), 6u);
+  for (std::size_t k = 0; k < t.size(); ++k) EXPECT_NEAR(t[k], 0.01 * static_cast<double>(k), 1e-12) << k;
+
+  r = Cli("replay " + hene + " --out '" + dir + "/period' --follower --quiet --frame-period-s 0.02");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("time base: --frame-period-s 0.02"), std::string::npos) << r.out;
+  EXPECT_NEAR(CsvColumn(ReadText(dir + "/period/follower.csv"), "time_s").at(5), 0.1, 1e-12);
+
+  for (const std::string bad : {"--fps 0", "--fps -5", "--fps nan", "--fps inf", "--frame-period-s 0",
+                                 "--frame-period-s -0.1", "--frame-period-s inf"}) {
+    r = Cli("replay " + hene + " --out '" + dir + "/bad' --quiet " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    const std::string option = bad.substr(0, bad.find(' '));
+    EXPECT_NE(r.err.find("replay: " + option + " must be a finite number > 0"), std::string::npos) << r.err;
+  }
+  r = Cli("replay " + hene + " --out '" + dir + "/bad' --quiet --fps 10 --frame-period-s 0.1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("excludes"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir + "/bad"));
 }
 
 // far more threads than the system can start: capped with a note, same results; negative counts are usage errors
