@@ -23,6 +23,7 @@
 
 #include "apps/command.h"
 #include "apps/option_checks.h"
+#include "apps/yaml_option.h"
 #include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/atomic_file.h"
@@ -86,6 +87,22 @@ nlohmann::json BenchJson(const std::vector<data::BenchResult>& results, const nl
   return j;
 }
 
+// --detector-config: a map from detector names to maps of their keys.
+YAML::Node DetectorConfigOption(const std::string& value) {
+  const YAML::Node config = YamlMapOption(value, "--detector-config", "bench");
+  const std::vector<std::string> names = vision::SpotDetectorNames();
+  for (const auto& kv : config) {
+    const std::string name = kv.first.as<std::string>();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      throw ConfigError("bench: --detector-config '" + value + "': '" + name + "' is not a detector name");
+    }
+    if (!kv.second.IsMap()) {
+      throw ConfigError("bench: --detector-config '" + value + "': " + name + ": expected a map of its keys");
+    }
+  }
+  return config;
+}
+
 int RunBenchCommand(const BenchArgs& args) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   if (!args.dataset.empty() && !args.synthetic.empty()) {
@@ -140,7 +157,7 @@ int RunBenchCommand(const BenchArgs& args) {
   opt.detectors = detectors;
   opt.threads = threads;
   opt.exact_crlb = args.exact_crlb;
-  if (!args.detector_config.empty()) opt.detector_config = LoadYamlFile(args.detector_config);
+  if (!args.detector_config.empty()) opt.detector_config = DetectorConfigOption(args.detector_config);
   if (!args.quiet) {
     opt.progress = [](int done, int total, const std::string& d, const std::string& c) {
       std::cerr << "bench: " << done << "/" << total << " (" << d << ", " << c << ")" << std::string(10, ' ')
@@ -203,7 +220,7 @@ const CommandRegistrar kBench(
       sub.add_option("--synthetic", args->synthetic, "sweep scenario YAML rendered in memory (see record)")
           ->excludes(dataset);
       sub.add_option("--detectors", args->detectors, "comma-separated detector names, or all")->capture_default_str();
-      sub.add_option("--detector-config", args->detector_config, "YAML map: detector name -> its keys");
+      sub.add_option("--detector-config", args->detector_config, "detector name -> its keys: a YAML file or an inline map ('{cog: {window_half_px: 4}}')");
       sub.add_option("--out", args->out, "output folder")->capture_default_str();
       sub.add_option("--threads", args->threads, "worker threads (default: all cores)");
       sub.add_option("--seed", args->seed, "seed of the synthetic sweep (default: the scenario's)");

@@ -24,6 +24,7 @@
 
 #include "apps/command.h"
 #include "apps/option_checks.h"
+#include "apps/yaml_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
@@ -157,9 +158,8 @@ int RunReplay(const ReplayArgs& args) {
     }
   }
   const vision::CameraModel camera(cam);
-  YAML::Node config = args.detector_config.empty() ? YAML::Node(YAML::NodeType::Map) : LoadYamlFile(args.detector_config);
-  if (config.IsNull()) config = YAML::Node(YAML::NodeType::Map);
-  if (!config.IsMap()) throw ConfigError(args.detector_config + ": expected a map of detector keys");
+  YAML::Node config = args.detector_config.empty() ? YAML::Node(YAML::NodeType::Map)
+                                                   : YamlMapOption(args.detector_config, "--detector-config", "replay");
   // what a calibrated system knows about its sensor (a dataset's manifest says it)
   if (info.kind == "dataset") {
     if (!config["gain_e_per_adu"]) config["gain_e_per_adu"] = info.manifest.gain_e_per_adu;
@@ -302,7 +302,7 @@ const CommandRegistrar kReplay(
         for (const auto& n : vision::SpotDetectorNames()) s += (s.empty() ? "" : ", ") + n;
         return s;
       }() + ")")->capture_default_str();
-      sub.add_option("--detector-config", args->detector_config, "YAML map of the detector's keys");
+      sub.add_option("--detector-config", args->detector_config, "the detector's keys: a YAML file or an inline map ('{window_half_px: 4}')");
       sub.add_option("--camera", args->camera, "YAML camera model (for sources without a manifest)");
       sub.add_option("--out", args->out, "folder for detections.csv and stats.json (default: CSV to stdout)");
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames instead of failing");

@@ -545,6 +545,61 @@ TEST(Cli, ReplayTimeBaseOfAnImageFolder) {
   EXPECT_FALSE(fs::exists(dir + "/bad"));
 }
 
+// --detector-config takes a file or an inline YAML map; a malformed one names the option
+TEST(Cli, DetectorConfigIsAFileOrAnInlineMap) {
+  const std::string dir = FreshDir("cli_detector_config_" + std::to_string(::getpid()));
+  const std::string hene = std::string("'") + BEAMGUIDE_SAMPLES_DIR + "/realdata/laserbeamsize-hene'";
+  WriteText(dir + "/cog.yaml", "window_half_px: 4\n");
+  const std::string replay = "replay " + hene + " --detector cog --quiet --detector-config ";
+  Result file = Cli(replay + "'" + dir + "/cog.yaml'");
+  ASSERT_EQ(file.code, 0) << file.err;
+  Result inline_map = Cli(replay + "'{window_half_px: 4}'");
+  ASSERT_EQ(inline_map.code, 0) << inline_map.err;
+  EXPECT_EQ(inline_map.out, file.out);
+  // the inline keys reach the detector: an unknown one is an error naming it
+  Result r = Cli(replay + "'{window_half_pxx: 4}'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("window_half_pxx"), std::string::npos) << r.err;
+  r = Cli(replay + "'{window_half_px: 4'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("configuration error: replay: --detector-config '{window_half_px: 4': malformed inline YAML map"),
+            std::string::npos) << r.err;
+  r = Cli(replay + "'[a: 1]'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("replay: --detector-config '[a: 1]': expected a YAML map"), std::string::npos) << r.err;
+  WriteText(dir + "/broken.yaml", "window_half_px: [4\n");
+  r = Cli(replay + "'" + dir + "/broken.yaml'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("replay: --detector-config " + dir + "/broken.yaml:"), std::string::npos) << r.err;
+  r = Cli(replay + "'" + dir + "/missing.yaml'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("replay: --detector-config '" + dir + "/missing.yaml': no such file"), std::string::npos) << r.err;
+
+  // bench: detector name -> its keys
+  WriteText(dir + "/bench.yaml", "cog: {window_half_px: 4}\n");
+  const std::string bench = "bench --dataset " + hene + " --detectors cog --no-plots --quiet --detector-config ";
+  file = Cli(bench + "'" + dir + "/bench.yaml' --out '" + dir + "/bf'");
+  ASSERT_EQ(file.code, 0) << file.err;
+  inline_map = Cli(bench + "'{cog: {window_half_px: 4}}' --out '" + dir + "/bi'");
+  ASSERT_EQ(inline_map.code, 0) << inline_map.err;
+  EXPECT_EQ(ReadText(dir + "/bf/errors.csv"), ReadText(dir + "/bi/errors.csv"));
+  r = Cli(bench + "'{cog: {window_half_pxx: 4}}' --out '" + dir + "/b2'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("window_half_pxx"), std::string::npos) << r.err;
+  r = Cli(bench + "'{cogg: {window_half_px: 4}}' --out '" + dir + "/b2'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bench: --detector-config '{cogg: {window_half_px: 4}}': 'cogg' is not a detector name"),
+            std::string::npos) << r.err;
+  r = Cli(bench + "'{cog: 4}' --out '" + dir + "/b2'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bench: --detector-config '{cog: 4}': cog: expected a map of its keys"), std::string::npos)
+      << r.err;
+  r = Cli(bench + "'{cog: {window_half_px: 4}' --out '" + dir + "/b2'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bench: --detector-config '{cog: {window_half_px: 4}': malformed inline YAML map"),
+            std::string::npos) << r.err;
+}
+
 // far more threads than the system can start: capped with a note, same results; negative counts are usage errors
 TEST(Cli, ThreadCountsAreCappedOrRejected) {
   const std::string dir = FreshDir("cli_threads_" + std::to_string(::getpid()));
