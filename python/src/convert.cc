@@ -133,6 +133,11 @@ py::dict MeasurementDict(const vision::SpotMeasurement& m) {
   d["cov_xx_m2"] = m.cov_xx_m2;
   d["cov_xy_m2"] = m.cov_xy_m2;
   d["cov_yy_m2"] = m.cov_yy_m2;
+  d["d_major_px"] = m.d_major_px;
+  d["d_minor_px"] = m.d_minor_px;
+  d["orientation_rad"] = m.orientation_rad;
+  d["scale_px"] = m.scale_px;
+  d["binning"] = m.binning;
   return d;
 }
 
