@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/detector_names.h"
 #include "apps/option_checks.h"
 #include "apps/yaml_option.h"
 #include "apps/threads_option.h"
@@ -219,7 +220,7 @@ const CommandRegistrar kBench(
       auto* dataset = sub.add_option("--dataset", args->dataset, "dataset folder, image folder/glob or video");
       sub.add_option("--synthetic", args->synthetic, "sweep scenario YAML rendered in memory (see record)")
           ->excludes(dataset);
-      sub.add_option("--detectors", args->detectors, "comma-separated detector names, or all")->capture_default_str();
+      sub.add_option("--detectors", args->detectors, "comma-separated detector names (" + DetectorNamesText() + "), or all")->capture_default_str();
       sub.add_option("--detector-config", args->detector_config, "detector name -> its keys: a YAML file or an inline map ('{cog: {window_half_px: 4}}')");
       sub.add_option("--out", args->out, "output folder")->capture_default_str();
       sub.add_option("--threads", args->threads, "worker threads (default: all cores)");

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "apps/detector_names.h"
 #include "apps/option_checks.h"
 #include "apps/yaml_option.h"
 #include "beamguide/common/atomic_file.h"
@@ -297,11 +298,8 @@ const CommandRegistrar kReplay(
       auto args = std::make_shared<ReplayArgs>();
       sub.add_option("source", args->source, "dataset folder, image folder, glob ('dir/*.png') or video")
           ->required();
-      sub.add_option("--detector", args->detector, "detector name (" + [] {
-        std::string s;
-        for (const auto& n : vision::SpotDetectorNames()) s += (s.empty() ? "" : ", ") + n;
-        return s;
-      }() + ")")->capture_default_str();
+      sub.add_option("--detector", args->detector, "detector name (" + DetectorNamesText() + ")")
+          ->capture_default_str();
       sub.add_option("--detector-config", args->detector_config, "the detector's keys: a YAML file or an inline map ('{window_half_px: 4}')");
       sub.add_option("--camera", args->camera, "YAML camera model (for sources without a manifest)");
       sub.add_option("--out", args->out, "folder for detections.csv and stats.json (default: CSV to stdout)");

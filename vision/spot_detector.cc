@@ -89,11 +89,11 @@ std::unique_ptr<SpotDetector> MakeSpotDetector(const std::string& name, const YA
   }
   std::string known;
   for (const auto& entry : Registry()) known += (known.empty() ? "" : ", ") + entry.first;
-  std::string hint;
   if (name == "psd" || name == "quad-cell") {
-    hint = " ('" + name + "' reads electrode currents: build it with MakeElectrodeDetector)";
+    throw ConfigError("detector '" + name + "' reads " + (name == "psd" ? "PSD" : "quad-cell") +
+                      " electrode currents, not camera frames; camera detectors: " + known);
   }
-  throw ConfigError("unknown spot detector '" + name + "'" + hint + "; known image detectors: " + known);
+  throw ConfigError("unknown spot detector '" + name + "'; known image detectors: " + known);
 }
 
 std::unique_ptr<SpotDetector> MakeSpotDetector(const std::string& name, const CameraModel& camera) {

@@ -600,6 +600,31 @@ TEST(Cli, DetectorConfigIsAFileOrAnInlineMap) {
             std::string::npos) << r.err;
 }
 
+// an electrode detector asked to read camera frames: the message says what is wrong, not which function to call
+TEST(Cli, ElectrodeDetectorsOnCameraFramesAreUsageErrors) {
+  const std::string dir = FreshDir("cli_electrode_" + std::to_string(::getpid()));
+  const std::string hene = std::string("'") + BEAMGUIDE_SAMPLES_DIR + "/realdata/laserbeamsize-hene'";
+  std::string camera_detectors;
+  for (const auto& n : vision::SpotDetectorNames()) camera_detectors += (camera_detectors.empty() ? "" : ", ") + n;
+  for (const auto& [name, kind] : std::vector<std::pair<std::string, std::string>>{{"psd", "PSD"}, {"quad-cell", "quad-cell"}}) {
+    const std::string message = "configuration error: detector '" + name + "' reads " + kind +
+                                " electrode currents, not camera frames; camera detectors: " + camera_detectors;
+    Result r = Cli("replay " + hene + " --quiet --detector " + name);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("MakeElectrodeDetector"), std::string::npos) << r.err;
+    r = Cli("bench --dataset " + hene + " --no-plots --quiet --out '" + dir + "/b' --detectors cog," + name);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  // both commands' help lists the camera detectors
+  for (const std::string command : {"replay", "bench"}) {
+    const Result help = Cli(command + " --help");
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.out.find(camera_detectors), std::string::npos) << command << "\n" << help.out;
+  }
+}
+
 // far more threads than the system can start: capped with a note, same results; negative counts are usage errors
 TEST(Cli, ThreadCountsAreCappedOrRejected) {
   const std::string dir = FreshDir("cli_threads_" + std::to_string(::getpid()));
