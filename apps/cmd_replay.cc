@@ -1,7 +1,10 @@
 // `beamguide replay SOURCE --detector NAME [--out DIR]`: runs one spot detector
 // over every frame of a dataset, image folder / glob, or video, and writes
 // detections.csv (frame, file, found, u_px, v_px, sigma_u_px, sigma_v_px,
-// signal, status); with ground truth also stats.json (vision/accuracy_stats.h).
+// signal, status, scale_px, binning, d_major_px, d_minor_px, orientation_rad;
+// data/FORMAT.md), stats.json (with ground truth also the accuracy,
+// vision/accuracy_stats.h) and detector.yaml (the detector's name, its keys as
+// given, and the scale and binning it resolved on the first frame it found).
 // Without --out the detections go to stdout and the summary to stderr.
 // With --follower the detections also drive control::EndpointFollower (Eq. 1)
 // frame by frame, and follower.csv logs the joint speed references it would
@@ -142,6 +145,61 @@ class FollowerLog {
   std::FILE* file_ = nullptr;
 };
 
+const char* kDetectionsHeader =
+    "frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status,scale_px,binning,d_major_px,d_minor_px,"
+    "orientation_rad\n";
+
+std::string DetectionRow(const data::FrameRecord& rec, const vision::SpotMeasurement& m) {
+  return std::to_string(rec.frame.index) + "," + CsvCell(rec.file) + "," + (m.found() ? "1" : "0") + "," +
+         data::FormatDouble(m.u_px) + "," + data::FormatDouble(m.v_px) + "," +
+         data::FormatDouble(std::sqrt(std::max(0.0, m.cov_uu_px2))) + "," +
+         data::FormatDouble(std::sqrt(std::max(0.0, m.cov_vv_px2))) + "," + data::FormatDouble(m.signal) + "," +
+         vision::ToString(m.status) + "," + data::FormatDouble(m.scale_px) + "," + std::to_string(m.binning) + "," +
+         data::FormatDouble(m.d_major_px) + "," + data::FormatDouble(m.d_minor_px) + "," +
+         data::FormatDouble(m.orientation_rad) + "\n";
+}
+
+// detector.yaml: the detector's name, the keys given with --detector-config,
+// those the dataset's manifest supplied, and what the detector resolved on the
+// first frame it found (null when it found none).
+struct DetectorRecord {
+  std::string name;
+  YAML::Node given_keys;
+  YAML::Node manifest_keys;
+  bool resolved = false;
+  std::int64_t frame = 0;
+  double scale_px = 0.0;
+  int binning = 1;
+
+  void Note(const data::FrameRecord& rec, const vision::SpotMeasurement& m) {
+    if (resolved || !m.found()) return;
+    resolved = true;
+    frame = rec.frame.index;
+    scale_px = m.scale_px;
+    binning = m.binning;
+  }
+
+  std::string Yaml() const {
+    YAML::Node root(YAML::NodeType::Map);
+    root["detector"] = name;
+    root["keys"] = given_keys;
+    root["keys_from_manifest"] = manifest_keys;
+    if (resolved) {
+      YAML::Node first(YAML::NodeType::Map);
+      first["frame"] = frame;
+      first["scale_px"] = ShortestDouble(scale_px);
+      first["binning"] = binning;
+      root["first_found"] = first;
+    } else {
+      root["first_found"] = YAML::Node(YAML::NodeType::Null);
+    }
+    YAML::Emitter out;
+    out << root;
+    return "# resolved by beamguide replay; scale_px 0: fixed parameters, binning 1: none\n" +
+           std::string(out.c_str()) + "\n";
+  }
+};
+
 int RunReplay(const ReplayArgs& args) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   // source, camera, detector
@@ -161,11 +219,16 @@ int RunReplay(const ReplayArgs& args) {
   const vision::CameraModel camera(cam);
   YAML::Node config = args.detector_config.empty() ? YAML::Node(YAML::NodeType::Map)
                                                    : YamlMapOption(args.detector_config, "--detector-config", "replay");
+  DetectorRecord record{args.detector, YAML::Clone(config), YAML::Node(YAML::NodeType::Map)};
   // what a calibrated system knows about its sensor (a dataset's manifest says it)
   if (info.kind == "dataset") {
-    if (!config["gain_e_per_adu"]) config["gain_e_per_adu"] = info.manifest.gain_e_per_adu;
-    if (!config["offset_adu"]) config["offset_adu"] = info.manifest.black_level_adu;
-    if (!config["read_noise_e"] && info.manifest.read_noise_e > 0.0) config["read_noise_e"] = info.manifest.read_noise_e;
+    YAML::Node& from = record.manifest_keys;
+    if (!config["gain_e_per_adu"]) from["gain_e_per_adu"] = ShortestDouble(info.manifest.gain_e_per_adu);
+    if (!config["offset_adu"]) from["offset_adu"] = ShortestDouble(info.manifest.black_level_adu);
+    if (!config["read_noise_e"] && info.manifest.read_noise_e > 0.0) {
+      from["read_noise_e"] = ShortestDouble(info.manifest.read_noise_e);
+    }
+    for (const auto& kv : from) config[kv.first.as<std::string>()] = kv.second;
   }
   auto detector = vision::MakeSpotDetector(args.detector, config, camera);
   const TimeBase time_base = ResolveTimeBase(args, info);
@@ -186,7 +249,7 @@ int RunReplay(const ReplayArgs& args) {
   std::ostream& report = args.out.empty() ? std::cerr : std::cout;
   std::unique_ptr<FollowerLog> follower;
   if (args.follower) follower = std::make_unique<FollowerLog>(args, info, (fs::path(args.out) / "follower.csv").string());
-  std::fputs("frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status\n", csv);
+  std::fputs(kDetectionsHeader, csv);
 
   vision::AccuracyStats stats;
   data::FrameRecord rec;
@@ -215,12 +278,8 @@ int RunReplay(const ReplayArgs& args) {
         }
         stats.Add(m, rec.truth, us, sd_u, sd_v);
       }
-      std::string row = std::to_string(rec.frame.index) + "," + CsvCell(rec.file) + "," + (m.found() ? "1" : "0") + "," +
-                        data::FormatDouble(m.u_px) + "," + data::FormatDouble(m.v_px) + "," +
-                        data::FormatDouble(std::sqrt(std::max(0.0, m.cov_uu_px2))) + "," +
-                        data::FormatDouble(std::sqrt(std::max(0.0, m.cov_vv_px2))) + "," +
-                        data::FormatDouble(m.signal) + "," + vision::ToString(m.status) + "\n";
-      std::fputs(row.c_str(), csv);
+      std::fputs(DetectionRow(rec, m).c_str(), csv);
+      record.Note(rec, m);
       if (follower) follower->Step(rec, m);
       if (!args.quiet && std::chrono::duration<double>(b - last_progress).count() > 0.5) {
         last_progress = b;
@@ -277,7 +336,10 @@ int RunReplay(const ReplayArgs& args) {
   } else {
     j["truth"] = false;
   }
-  if (!args.out.empty()) WriteFileAtomic((fs::path(args.out) / "stats.json").string(), j.dump(2) + "\n");
+  if (!args.out.empty()) {
+    WriteFileAtomic((fs::path(args.out) / "stats.json").string(), j.dump(2) + "\n");
+    WriteFileAtomic((fs::path(args.out) / "detector.yaml").string(), record.Yaml());
+  }
   if (!args.quiet) std::cerr << std::string(40, ' ') << "\r";
   report << "replay: " << frames << " frames from " << info.kind << " " << info.path << ", " << found
          << " found by " << args.detector;
@@ -302,7 +364,8 @@ const CommandRegistrar kReplay(
           ->capture_default_str();
       sub.add_option("--detector-config", args->detector_config, "the detector's keys: a YAML file or an inline map ('{window_half_px: 4}')");
       sub.add_option("--camera", args->camera, "YAML camera model (for sources without a manifest)");
-      sub.add_option("--out", args->out, "folder for detections.csv and stats.json (default: CSV to stdout)");
+      sub.add_option("--out", args->out,
+                     "folder for detections.csv, stats.json and detector.yaml (default: CSV to stdout)");
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames instead of failing");
       sub.add_flag("--quiet", args->quiet, "no progress on stderr");
       sub.add_flag("--follower", args->follower,

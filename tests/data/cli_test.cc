@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -132,7 +133,9 @@ TEST(Cli, RecordThenReplayBitForBitWithTheLoopsStatistics) {
   EXPECT_EQ(j["rmse_px"].get<double>(), s.rmse_px);
   EXPECT_EQ(j["bias_u_px"].get<double>(), s.bias_u_px);
   const std::string det = ReadText(dir + "/replay/detections.csv");
-  EXPECT_EQ(det.substr(0, det.find('\n')), "frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status");
+  EXPECT_EQ(det.substr(0, det.find('\n')),
+            "frame,file,found,u_px,v_px,sigma_u_px,sigma_v_px,signal,status,scale_px,binning,d_major_px,d_minor_px,"
+            "orientation_rad");
   EXPECT_EQ(std::count(det.begin(), det.end(), '\n'), 31);
   // the endpoint follower fed with the replayed detections
   const Result f = Cli("replay '" + ds + "' --out '" + dir + "/follow' --quiet --follower --theta2-deg 80");
@@ -469,7 +472,7 @@ TEST(Cli, DetectionsCsvQuotesAFilePathWithCommaAndQuote) {
   ASSERT_TRUE(std::getline(csv, line));
   ASSERT_TRUE(SplitCsvLine(line, cells));
   const std::size_t columns = cells.size();
-  EXPECT_EQ(columns, 9u);
+  EXPECT_EQ(columns, 14u);
   for (int i = 1; i <= 2; ++i) {
     ASSERT_TRUE(std::getline(csv, line));
     EXPECT_NE(line.find(",\"" + fs::path(dir).parent_path().string() + "/shots, \"\"best\"\"/frame_" +
@@ -623,6 +626,62 @@ TEST(Cli, ElectrodeDetectorsOnCameraFramesAreUsageErrors) {
     EXPECT_EQ(help.code, 0);
     EXPECT_NE(help.out.find(camera_detectors), std::string::npos) << command << "\n" << help.out;
   }
+}
+
+// detections.csv carries the scale, binning and (iso11146) D4sigma of each frame; detector.yaml what ran
+TEST(Cli, ReplayWritesScaleDiametersAndTheResolvedDetector) {
+  const std::string dir = FreshDir("cli_resolved_" + std::to_string(::getpid()));
+  const std::string real2 = std::string(BEAMGUIDE_SAMPLES_DIR) + "/realdata/fokuspokus-real2";
+  Result r = Cli("replay '" + real2 + "' --detector iso11146 --out '" + dir + "/iso' --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = ReadText(dir + "/iso/detections.csv");
+  const std::vector<double> found = CsvColumn(csv, "found"), scale = CsvColumn(csv, "scale_px"),
+                            binning = CsvColumn(csv, "binning"), d_major = CsvColumn(csv, "d_major_px"),
+                            d_minor = CsvColumn(csv, "d_minor_px"), angle = CsvColumn(csv, "orientation_rad");
+  ASSERT_EQ(found.size(), 27u);
+  ASSERT_EQ(angle.size(), found.size());
+  int checked = 0;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (found[i] != 1.0) continue;
+    ++checked;
+    EXPECT_GT(scale[i], 0.0) << i;
+    EXPECT_GE(binning[i], 1.0) << i;
+    EXPECT_GE(d_major[i], d_minor[i]) << i;
+    EXPECT_GT(d_minor[i], 0.0) << i;
+    EXPECT_LE(std::abs(angle[i]), 3.14159266) << i;
+  }
+  EXPECT_GT(checked, 20);
+  // the scale the detector resolved on the first found frame, and the keys as given
+  r = Cli("replay '" + real2 + "' --detector cog --detector-config '{min_snr: 6}' --out '" + dir + "/cog' --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node resolved = YAML::LoadFile(dir + "/cog/detector.yaml");
+  EXPECT_EQ(resolved["detector"].as<std::string>(), "cog");
+  EXPECT_EQ(resolved["keys"]["min_snr"].as<double>(), 6.0);
+  EXPECT_EQ(resolved["keys"].size(), 1u);
+  EXPECT_EQ(resolved["keys_from_manifest"].size(), 0u);  // an image folder has no manifest
+  const std::string cog = ReadText(dir + "/cog/detections.csv");
+  const std::vector<double> cog_found = CsvColumn(cog, "found");
+  const auto first = static_cast<std::size_t>(std::find(cog_found.begin(), cog_found.end(), 1.0) - cog_found.begin());
+  ASSERT_LT(first, cog_found.size());
+  EXPECT_EQ(resolved["first_found"]["frame"].as<std::size_t>(), first);
+  EXPECT_EQ(resolved["first_found"]["scale_px"].as<double>(), CsvColumn(cog, "scale_px")[first]);
+  EXPECT_EQ(resolved["first_found"]["binning"].as<int>(), static_cast<int>(CsvColumn(cog, "binning")[first]));
+  EXPECT_GT(resolved["first_found"]["scale_px"].as<double>(), 2.25);  // these spots are binned
+  EXPECT_GT(resolved["first_found"]["binning"].as<int>(), 1);
+  // a size key given fixes the detector: no scale, no binning
+  r = Cli("replay '" + real2 + "' --detector cog --detector-config '{window_half_px: 4}' --out '" + dir +
+          "/fixed' --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node fixed = YAML::LoadFile(dir + "/fixed/detector.yaml");
+  EXPECT_EQ(fixed["keys"]["window_half_px"].as<int>(), 4);
+  EXPECT_EQ(fixed["first_found"]["scale_px"].as<double>(), 0.0);
+  EXPECT_EQ(fixed["first_found"]["binning"].as<int>(), 1);
+  // no spot anywhere: first_found is null
+  const std::string flat = dir + "/flat";
+  fs::create_directories(flat);
+  cv::imwrite(flat + "/a.png", cv::Mat(20, 24, CV_16UC1, cv::Scalar(100)));
+  ASSERT_EQ(Cli("replay '" + flat + "' --out '" + dir + "/flat_out' --quiet").code, 0);
+  EXPECT_TRUE(YAML::LoadFile(dir + "/flat_out/detector.yaml")["first_found"].IsNull());
 }
 
 // far more threads than the system can start: capped with a note, same results; negative counts are usage errors
