@@ -3,7 +3,9 @@
 // (data/bench_runner.h). Writes into --out: bench.md and bench.csv (detector x
 // condition -> bias, RMSE px, RMSE / CRLB, detection rate, false detections,
 // us per frame), bench.json, errors.csv and timings.csv (per frame), and the
-// plots of scripts/plot_bench.py. Without --dataset or --synthetic it renders
+// plots of scripts/plot_bench.py. Frames without truth also get agreement.md /
+// .csv / _frames.csv and bench.json's "without_truth" (data/bench_agreement.h:
+// distance to the iso11146 centre, repeatability, speed). Without --dataset or --synthetic it renders
 // the standard sweep (apps/sweep.h), its conditions in parallel on --threads. Progress goes to stderr; stdout gets the
 // Markdown table, or bench.json with --json.
 #include <CLI/CLI.hpp>
@@ -32,6 +34,7 @@
 #include "beamguide/common/shell_quote.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
+#include "beamguide/data/bench_agreement.h"
 #include "beamguide/data/bench_runner.h"
 #include "beamguide/data/csv.h"
 #include "beamguide/data/frame_source.h"
@@ -102,6 +105,43 @@ YAML::Node DetectorConfigOption(const std::string& value) {
     }
   }
   return config;
+}
+
+nlohmann::json AgreementJson(const std::vector<data::AgreementResult>& rows, const std::string& reference) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : rows) {
+    list.push_back({{"detector", r.detector},
+                    {"frames", r.frames},
+                    {"detection_rate", r.detection_rate},
+                    {"compared", r.compared},
+                    {"median_distance_px", Num(r.median_distance_px)},
+                    {"max_distance_px", Num(r.max_distance_px)},
+                    {"median_distance_d4sigma", Num(r.median_distance_d4sigma)},
+                    {"max_distance_d4sigma", Num(r.max_distance_d4sigma)},
+                    {"repeatable", r.repeatable},
+                    {"repeat_max_diff_px", Num(r.repeat_max_diff_px)},
+                    {"us_per_frame", r.us_per_frame},
+                    {"us_per_frame_median", r.us_per_frame_median}});
+  }
+  return {{"reference", reference}, {"results", list}};
+}
+
+// agreement_frames.csv: each detector's distance to the reference on every frame.
+std::string AgreementFramesCsv(const std::vector<data::AgreementResult>& rows,
+                               const std::vector<data::FrameRecord>& frames) {
+  std::string csv = "detector,frame,file,distance_px,distance_d4sigma\n";
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.distance_px.size(); ++i) {
+      csv += CsvCell(r.detector) + "," + std::to_string(frames[i].frame.index) + "," + CsvCell(frames[i].file) + "," +
+             (std::isnan(r.distance_px[i]) ? "" : data::FormatDouble(r.distance_px[i])) + "," +
+             (std::isnan(r.distance_d4sigma[i]) ? "" : data::FormatDouble(r.distance_d4sigma[i])) + "\n";
+    }
+  }
+  return csv;
+}
+
+bool AnyTruth(const std::vector<data::FrameRecord>& frames) {
+  return std::any_of(frames.begin(), frames.end(), [](const data::FrameRecord& f) { return f.has_truth; });
 }
 
 int RunBenchCommand(const BenchArgs& args) {
@@ -186,8 +226,25 @@ int RunBenchCommand(const BenchArgs& args) {
                          {"wall_s", run_s},
                          {"frames_ready_s", load_s},
                          {"beamguide_version", BEAMGUIDE_VERSION}};
-  const nlohmann::json j = BenchJson(results, meta);
-  const std::string markdown = data::BenchTable(results, true);
+  nlohmann::json j = BenchJson(results, meta);
+  std::string markdown = data::BenchTable(results, true);
+  // frames without truth: agreement with the iso11146 centre, repeatability
+  if (!AnyTruth(frames)) {
+    data::AgreementOptions agree;
+    agree.detectors = detectors;
+    agree.threads = threads;
+    agree.detector_config = opt.detector_config;
+    const auto rows = data::RunAgreement(manifest, frames, agree);
+    const std::string table = data::AgreementTable(rows, true);
+    WriteFileAtomic((out / "agreement.md").string(), "# beamguide bench without truth: " + source +
+                                                         "\n\nDistances to the " + agree.reference +
+                                                         " centre, in px and over its D4sigma diameter.\n\n" + table);
+    WriteFileAtomic((out / "agreement.csv").string(), data::AgreementTable(rows, false));
+    WriteFileAtomic((out / "agreement_frames.csv").string(), AgreementFramesCsv(rows, frames));
+    j["without_truth"] = AgreementJson(rows, agree.reference);
+    markdown += "\nWithout truth: distance to the " + agree.reference + " centre (px, and / its D4sigma), " +
+                "repeatability (each frame twice, fresh detectors)\n\n" + table;
+  }
   WriteFileAtomic((out / "bench.md").string(), "# beamguide bench: " + source + "\n\n" + markdown);
   WriteFileAtomic((out / "bench.csv").string(), data::BenchTable(results, false));
   WriteFileAtomic((out / "bench.json").string(), j.dump(2) + "\n");

@@ -48,8 +48,10 @@ std::vector<Group> GroupFrames(const DatasetManifest& m, const std::vector<Frame
   return used;
 }
 
-YAML::Node ConfigFor(const std::string& detector, const DatasetManifest& m, const DatasetCondition& c,
-                     const YAML::Node& user) {
+}  // namespace
+
+YAML::Node BenchDetectorConfig(const std::string& detector, const DatasetManifest& m, const DatasetCondition& c,
+                               const YAML::Node& user) {
   YAML::Node config(YAML::NodeType::Map);
   config["gain_e_per_adu"] = m.gain_e_per_adu;
   config["offset_adu"] = m.black_level_adu;
@@ -64,6 +66,8 @@ YAML::Node ConfigFor(const std::string& detector, const DatasetManifest& m, cons
   }
   return config;
 }
+
+namespace {
 
 // per-frame bounds of a group, computed once for all detectors
 struct Bounds {
@@ -85,7 +89,7 @@ Bounds GroupBounds(const DatasetManifest& m, const Group& g, bool exact) {
 BenchResult RunTask(const std::string& detector_name, const Group& group, const Bounds& bounds,
                     const DatasetManifest& m, const vision::CameraModel& camera, const BenchOptions& options) {
   auto detector = vision::MakeSpotDetector(
-      detector_name, ConfigFor(detector_name, m, group.condition, options.detector_config), camera);
+      detector_name, BenchDetectorConfig(detector_name, m, group.condition, options.detector_config), camera);
   detector->Reset();
   BenchResult r;
   r.detector = detector_name;
@@ -180,7 +184,7 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
   const vision::CameraModel camera(manifest.camera);
   // fail early, in this thread, on an unknown detector or key
   for (const auto& d : options.detectors) {
-    for (const auto& g : groups) vision::MakeSpotDetector(d, ConfigFor(d, manifest, g.condition, options.detector_config), camera);
+    for (const auto& g : groups) vision::MakeSpotDetector(d, BenchDetectorConfig(d, manifest, g.condition, options.detector_config), camera);
   }
   struct Task {
     std::size_t detector, group;

@@ -19,7 +19,8 @@
 // false detections), with each frame's Cramer-Rao bound (vision::PixelGaussianCrlb
 // at the true centre, signal and spot sigma) when the background is known
 // (the condition's background_e_per_px). Without truth only the detection rate
-// (found / frames) is known.
+// (found / frames) is known here; data/bench_agreement.h adds what can be
+// known without it.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -75,6 +76,11 @@ SensorNoise NoiseOf(const DatasetManifest& manifest, const DatasetCondition& con
 // kShiftedPoisson (Huang 2013: Fisher information 1 / (mu + rn^2) per pixel, microseconds).
 bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px,
                bool exact = false);
+
+// The keys `detector` gets for frames of `condition`: the sensor model from the
+// manifest and condition (see above), overridden by user[detector].
+YAML::Node BenchDetectorConfig(const std::string& detector, const DatasetManifest& manifest,
+                               const DatasetCondition& condition, const YAML::Node& user);
 
 // Runs the benchmark. Throws ConfigError for an unknown detector or key.
 std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::vector<FrameRecord>& frames,

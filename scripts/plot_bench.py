@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Plots of a `beamguide bench` run.
 
-Usage: plot_bench.py BENCH_DIR   (reads bench.json, errors.csv, timings.csv there)
+Usage: plot_bench.py BENCH_DIR   (reads bench.json, errors.csv, timings.csv and, for
+                                  frames without truth, agreement_frames.csv there)
 
 Writes into BENCH_DIR:
   rmse_vs_signal.png  RMSE (px) against signal (photo-electrons) per detector, one
@@ -9,6 +10,9 @@ Writes into BENCH_DIR:
                       Cramer-Rao bound as a dashed black curve
   error_hist.png      histograms of the u and v errors (measured - true) per detector
   time_per_frame.png  distribution of the Detect() time per frame per detector
+  agreement.png       frames without truth: each detector's per-frame distance to the
+                      iso11146 centre over its D4sigma diameter, and in px, with the
+                      detection rate and repeatability
 """
 import csv
 import json
@@ -157,13 +161,65 @@ def plot_times(rows, results, out):
     return True
 
 
+def plot_agreement(rows, without_truth, out):
+    dist = defaultdict(lambda: ([], []))
+    order = []
+    for row in rows:
+        d = row["detector"]
+        if d not in order:
+            order.append(d)
+        try:
+            px, rel = float(row["distance_px"]), float(row["distance_d4sigma"])
+        except (KeyError, ValueError):
+            continue
+        dist[d][0].append(rel)
+        dist[d][1].append(px)
+    if not dist:
+        return False
+    reference = (without_truth or {}).get("reference", "iso11146")
+    summary = {r["detector"]: r for r in (without_truth or {}).get("results", [])}
+    detectors = [d for d in order if d in dist and d != reference]
+    if not detectors:
+        return False
+
+    def label(d):
+        r = summary.get(d)
+        if not r:
+            return d
+        rep = "repeatable" if r.get("repeatable") else "NOT repeatable"
+        return f"{d}\n{100 * r['detection_rate']:.0f} % found\n{rep}"
+
+    fig, axes = plt.subplots(1, 2, figsize=(max(9.0, 1.5 * len(detectors) + 3), 4.6))
+    for ax, k, unit in ((axes[0], 0, "distance / D4sigma of " + reference), (axes[1], 1, "distance (px)")):
+        data = [dist[d][k] for d in detectors]
+        floor = 1e-4 if k == 0 else 1e-3  # identical centres would vanish on the log axis
+        data = [[max(x, floor) for x in v] for v in data]
+        ax.boxplot(data, labels=[label(d) for d in detectors], showfliers=False, whis=(0, 100))
+        for i, v in enumerate(data):
+            xs = [i + 1 + 0.12 * ((j % 5) - 2) / 2 for j in range(len(v))]
+            ax.plot(xs, v, "o", markersize=3, alpha=0.5, color="C0")
+        ax.set_yscale("log")
+        ax.set_ylabel(unit)
+        ax.grid(True, axis="y", which="both", alpha=0.3)
+        plt.setp(ax.get_xticklabels(), fontsize=7)
+    axes[0].axhline(0.05, color="k", linestyle="--", linewidth=1.0, label="5 % of D4sigma")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Frames without truth: distance to the {reference} centre per frame "
+                 "(box: quartiles, whiskers: min-max)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "agreement.png"), dpi=110)
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
     out = sys.argv[1]
     with open(os.path.join(out, "bench.json")) as f:
-        results = json.load(f)["results"]
+        bench = json.load(f)
+    results = bench["results"]
     made = []
     if plot_rmse(results, out):
         made.append("rmse_vs_signal.png")
@@ -171,6 +227,8 @@ def main():
         made.append("error_hist.png")
     if plot_times(read_csv(os.path.join(out, "timings.csv")), results, out):
         made.append("time_per_frame.png")
+    if plot_agreement(read_csv(os.path.join(out, "agreement_frames.csv")), bench.get("without_truth"), out):
+        made.append("agreement.png")
     print("plot_bench: wrote " + (", ".join(made) if made else "nothing (no data)"))
     return 0
 

@@ -13,6 +13,7 @@
 #include <functional>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -682,6 +683,72 @@ TEST(Cli, ReplayWritesScaleDiametersAndTheResolvedDetector) {
   cv::imwrite(flat + "/a.png", cv::Mat(20, 24, CV_16UC1, cv::Scalar(100)));
   ASSERT_EQ(Cli("replay '" + flat + "' --out '" + dir + "/flat_out' --quiet").code, 0);
   EXPECT_TRUE(YAML::LoadFile(dir + "/flat_out/detector.yaml")["first_found"].IsNull());
+}
+
+// frames without truth: per detector the detection rate, the distance to the iso11146 centre, repeatability, speed
+TEST(Cli, BenchWithoutTruthComparesWithIso11146) {
+  const std::string dir = FreshDir("cli_agreement_" + std::to_string(::getpid()));
+  const Result r = Cli(std::string("bench --dataset '") + BEAMGUIDE_SAMPLES_DIR +
+                       "/realdata/fokuspokus-real2' --detectors all --no-plots --quiet --out '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<std::string> names = vision::SpotDetectorNames();
+  // the printed table and agreement.md: one row per detector
+  const std::string md = ReadText(dir + "/agreement.md");
+  ASSERT_NE(md.find("| detector | frames | detection_rate | compared | median_distance_px |"), std::string::npos) << md;
+  for (const auto& n : names) {
+    EXPECT_NE(r.out.find("| " + n + " | 27 | "), std::string::npos) << n << "\n" << r.out;
+    EXPECT_NE(md.find("| " + n + " | 27 | "), std::string::npos) << n;
+  }
+  // agreement.csv: the numbers
+  const std::string csv = ReadText(dir + "/agreement.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(1 + names.size()));
+  std::stringstream lines(csv);
+  std::string line;
+  std::vector<std::string> header, cells;
+  std::getline(lines, line);
+  SplitCsvLine(line, header);
+  auto cell = [&](const std::string& column) {
+    const auto at = std::find(header.begin(), header.end(), column);
+    EXPECT_NE(at, header.end()) << column;
+    return at == header.end() ? std::string() : cells[static_cast<std::size_t>(at - header.begin())];
+  };
+  std::map<std::string, double> median_d4sigma;
+  while (std::getline(lines, line)) {
+    ASSERT_TRUE(SplitCsvLine(line, cells)) << line;
+    ASSERT_EQ(cells.size(), header.size()) << line;
+    const std::string name = cells[0];
+    EXPECT_EQ(cell("repeatable"), "yes") << name;  // the same frame twice, fresh detectors: identical
+    EXPECT_EQ(std::stod(cell("repeat_max_diff_px")), 0.0) << name;
+    EXPECT_GT(std::stod(cell("detection_rate")), 0.9) << name;
+    EXPECT_GT(std::stod(cell("us_per_frame")), 0.0) << name;
+    median_d4sigma[name] = std::stod(cell("median_distance_d4sigma"));
+    if (name == "iso11146") {
+      EXPECT_EQ(std::stod(cell("median_distance_px")), 0.0);
+      EXPECT_EQ(std::stod(cell("max_distance_px")), 0.0);
+      EXPECT_EQ(std::stod(cell("max_distance_d4sigma")), 0.0);
+      EXPECT_EQ(cell("compared"), "27");
+    }
+  }
+  EXPECT_EQ(median_d4sigma.size(), names.size());
+  EXPECT_EQ(median_d4sigma.at("iso11146"), 0.0);
+  EXPECT_LT(median_d4sigma.at("cog"), 0.05);
+  EXPECT_GT(median_d4sigma.at("cog"), 0.0);
+  // bench.json entries, and the per-frame distances for the plot
+  const auto j = nlohmann::json::parse(ReadText(dir + "/bench.json"));
+  ASSERT_EQ(j["without_truth"]["results"].size(), names.size());
+  EXPECT_EQ(j["without_truth"]["reference"], "iso11146");
+  for (const auto& row : j["without_truth"]["results"]) {
+    if (row["detector"] == "cog") {
+      EXPECT_EQ(row["median_distance_d4sigma"].get<double>(), median_d4sigma.at("cog"));
+    }
+  }
+  const std::string frames = ReadText(dir + "/agreement_frames.csv");
+  EXPECT_EQ(std::count(frames.begin(), frames.end(), '\n'), static_cast<long>(1 + 27 * names.size()));
+  // with truth there is no such table
+  WriteText(dir + "/sweep.yaml", kSmallSweep);
+  ASSERT_EQ(Cli("bench --synthetic '" + dir + "/sweep.yaml' --detectors cog --frames 2 --no-plots --quiet --out '" +
+                dir + "/synthetic'").code, 0);
+  EXPECT_FALSE(fs::exists(dir + "/synthetic/agreement.csv"));
 }
 
 // far more threads than the system can start: capped with a note, same results; negative counts are usage errors
