@@ -1,5 +1,6 @@
 #include "beamguide/sim/loop/scenario.h"
 
+#include <algorithm>
 #include <set>
 
 #include "beamguide/common/config_reader.h"
@@ -167,6 +168,16 @@ Scenario ScenarioFromYaml(YAML::Node root, const std::string& where) {
   CheckKeys(log, where + ": log", {"decimate"});
   if (log) Read(log, "decimate", where + ": log", s.log_decimate);
   if (s.log_decimate < 1) throw ConfigError(where + ": log.decimate must be >= 1");
+  // the time series is kept in memory (about 200 bytes a sample): refuse a run
+  // whose log would not fit instead of failing in the middle of it
+  constexpr double kMaxLoggedSamples = 2.0e7;
+  const double logged = s.duration_s / s.control_period_s / static_cast<double>(s.log_decimate);
+  if (!(logged <= kMaxLoggedSamples)) {
+    throw ConfigError(where + ": duration_s " + ShortestDouble(s.duration_s).as<std::string>() + " at control_period_s " +
+                      ShortestDouble(s.control_period_s).as<std::string>() + " logs " +
+                      std::to_string(static_cast<long long>(std::min(logged, 9.0e18))) +
+                      " samples, more than 20000000: shorten the run or raise log.decimate");
+  }
   return s;
 }
 

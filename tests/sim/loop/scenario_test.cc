@@ -61,6 +61,8 @@ TEST(Scenario, UnknownKeysAreErrorsNamingKeyAndFile) {
 
 TEST(Scenario, BadValuesAndFilesAreClearErrors) {
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"duration_s=-1"}, {"duration_s"});
+  // a run whose time series cannot be held is refused before it starts (it was a bad_alloc)
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"duration_s=1e9"}, {"duration_s", "log.decimate"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.kp_y_per_s=.nan"},
                     {"kp_y_per_s", "impulse_endpoint.yaml"});
   // what the arm and the control period fix cannot be set a second time in the controller
