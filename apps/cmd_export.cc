@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "apps/command.h"
 #include "beamguide/common/errors.h"
@@ -61,11 +62,21 @@ int RunExport(const ExportArgs& args) {
       ++n;
     }
   } catch (const InputError& e) {
-    writer.Finish();  // the frames copied so far stay a valid dataset
+    // the frames copied so far stay a valid dataset, marked as a partial copy
+    writer.Finish(false, {{"export_stopped", "after " + std::to_string(n) + " frames: " + e.what()}});
     throw InputError(std::string(e.what()) + " [the " + std::to_string(n) + " frames before it are in " + args.out +
                      "]");
   }
-  const std::int64_t written = writer.Finish();
+  // a source whose writer never closed (an interrupted recording) gives a copy
+  // that says so: complete: false, and where the source stopped
+  const bool source_cut = info.kind == "dataset" && !info.manifest.complete;
+  std::map<std::string, std::string> note;
+  if (source_cut) {
+    note["source_incomplete"] = info.path + " was not finished by its writer; it stopped after " +
+                                std::to_string(n) + " readable frames";
+    std::cerr << "export: warning: " << note["source_incomplete"] << " (the copy keeps complete: false)\n";
+  }
+  const std::int64_t written = writer.Finish(!source_cut, note);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << "export: " << written << " frames from " << info.kind << " " << info.path << " into " << args.out
             << " (" << data::ToString(m.frame_storage) << ", " << s << " s";

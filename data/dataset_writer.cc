@@ -265,7 +265,7 @@ void DatasetWriter::RethrowWorkerError() {
   if (worker_error_) std::rethrow_exception(worker_error_);
 }
 
-std::int64_t DatasetWriter::Finish() {
+std::int64_t DatasetWriter::Finish(bool complete, const std::map<std::string, std::string>& provenance) {
   if (finished_) return written_;
   if (params_.background) {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -277,7 +277,8 @@ std::int64_t DatasetWriter::Finish() {
   RethrowWorkerError();
   if (raw_) raw_->Close();
   manifest_.frame_count = written_;
-  manifest_.complete = true;
+  manifest_.complete = complete;
+  for (const auto& [key, value] : provenance) manifest_.provenance[key] = value;
   WriteFileAtomic((fs::path(folder_) / kManifestFile).string(), manifest_.ToYaml());
   return written_;
 }

@@ -33,6 +33,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -85,8 +86,10 @@ class DatasetWriter {
               const std::vector<std::string>& extras = {}, const std::string& condition = "");
 
   // Waits for every queued frame, then writes the final manifest. Returns the
-  // number of frames. Calling it twice is harmless.
-  std::int64_t Finish();
+  // number of frames. Calling it twice is harmless. complete = false keeps the
+  // manifest's `complete: false` (a copy of an interrupted source, or a copy
+  // that stopped at a bad frame); `provenance` entries are added to it.
+  std::int64_t Finish(bool complete = true, const std::map<std::string, std::string>& provenance = {});
 
   std::int64_t frames_queued() const { return queued_; }
   const std::string& folder() const { return folder_; }

@@ -232,6 +232,24 @@ TEST(Cli, RecordRendersTheSameBytesOnAnyThreadCountAndStorage) {
   // and back to raw: byte for byte the recorded container
   ASSERT_EQ(Cli("export '" + dir + "/exported' --format raw --out '" + dir + "/back'").code, 0);
   EXPECT_EQ(ReadText(dir + "/back/frames.raw"), ReadText(dir + "/raw1/frames.raw"));
+  // an interrupted recording (its writer never closed: complete: false) is
+  // copied with what it holds, and the copy says it is not complete
+  {
+    std::string manifest = ReadText(dir + "/raw1/manifest.yaml");
+    const auto at = manifest.find("complete: true");
+    ASSERT_NE(at, std::string::npos);
+    manifest.replace(at, 14, "complete: false");
+    WriteText(dir + "/raw1/manifest.yaml", manifest);
+    const Result cut = Cli("export '" + dir + "/raw1' --out '" + dir + "/cut_copy'");
+    ASSERT_EQ(cut.code, 0) << cut.err;
+    EXPECT_NE(cut.err.find("was not finished by its writer"), std::string::npos) << cut.err;
+    const std::string copied = ReadText(dir + "/cut_copy/manifest.yaml");
+    EXPECT_NE(copied.find("complete: false"), std::string::npos) << copied;
+    EXPECT_NE(copied.find("source_incomplete"), std::string::npos) << copied;
+    EXPECT_NE(copied.find("stopped after 48 readable frames"), std::string::npos) << copied;
+    manifest.replace(at, 15, "complete: true");
+    WriteText(dir + "/raw1/manifest.yaml", manifest);
+  }
   Result self = Cli("export '" + dir + "/raw2' --out '" + dir + "/raw2' --overwrite");
   EXPECT_EQ(self.code, 2);
   EXPECT_NE(self.err.find("is the source folder"), std::string::npos) << self.err;
