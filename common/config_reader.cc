@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace beamguide {
@@ -12,14 +13,35 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& where) {
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      if (!it->first.IsScalar()) continue;
+      const std::string key = it->first.Scalar();
+      if (!seen.insert(key).second) {
+        // yaml-cpp keeps both entries and a lookup sees only the first: refuse it
+        throw ConfigError(where + ":" + std::to_string(it->first.Mark().line + 1) + ": key '" + key +
+                          "' is given twice in the same map");
+      }
+      RejectDuplicateKeys(it->second, where);
+    }
+  } else if (node.IsSequence()) {
+    for (const YAML::Node& item : node) RejectDuplicateKeys(item, where);
+  }
+}
+
 YAML::Node LoadYamlFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot open " + path);
+  YAML::Node root;
   try {
-    return YAML::Load(in);
+    root = YAML::Load(in);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
   }
+  RejectDuplicateKeys(root, path);
+  return root;
 }
 
 void ApplyOverride(YAML::Node& root, const std::string& assignment) {

@@ -24,8 +24,13 @@
 
 namespace beamguide {
 
-// Loads a YAML file. Missing file: InputError; malformed YAML: ConfigError with line.
+// Loads a YAML file. Missing file: InputError; malformed YAML, or a key given
+// twice in one map: ConfigError with the line.
 YAML::Node LoadYamlFile(const std::string& path);
+
+// Throws ConfigError naming `where`, the line and the key for a key that a map
+// holds twice (yaml-cpp accepts it and a lookup sees only the first).
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& where);
 
 // Applies `key.path=value` (value parsed as YAML) to `root`, creating maps as needed.
 // Throws ConfigError on a malformed assignment.
