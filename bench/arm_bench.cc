@@ -1,4 +1,4 @@
-// Computation per simulated millisecond of the Bullet arm plant (issue 3).
+// Computation per simulated millisecond of the Bullet arm plant.
 // Target: under 50 us per simulated ms for koren1987 (20x faster than real time).
 #include <benchmark/benchmark.h>
 

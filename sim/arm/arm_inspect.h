@@ -1,4 +1,4 @@
-// Measurements on the simulated arm (issue 3, `beamguide arm inspect`): every
+// Measurements on the simulated arm (`beamguide arm inspect`): every
 // number is taken from a Bullet simulation, not from the design formulas.
 //
 // - modes: both joints locked, a small tip impulse along the flexible axis,

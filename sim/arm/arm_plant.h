@@ -1,6 +1,6 @@
 // The physical arm of the paper simulated in Bullet: a SCARA with a rigid
 // link 1 and a compliant link 2, driven by two velocity-controlled motors
-// through transmissions with backlash and friction (issue 3, DESIGN.md s. 5-6).
+// through transmissions with backlash and friction (DESIGN.md s. 5-6).
 //
 // Structure (a fixed-base btMultiBody, double precision, all joint axes z):
 //   base -(joint 1)- link 1 -(joint 2)- hub -(spring)- seg 1 - ... -(spring)- seg N + tip body

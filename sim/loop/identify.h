@@ -1,5 +1,5 @@
 // System identification of one tool axis of the simulated arm, for
-// compensator design (issue 6): the frequency response that the endpoint
+// compensator design: the frequency response that the endpoint
 // follower actually drives, measured in the Bullet plant by stepped sines.
 //
 // For every frequency f a fresh plant (the scenario's arm block) gets the

@@ -1,4 +1,4 @@
-// Physics tests of the Bullet arm plant (issue 3). Every number asserted here
+// Physics tests of the Bullet arm plant. Every number asserted here
 // is measured from a simulation.
 #include <gtest/gtest.h>
 
