@@ -1,7 +1,7 @@
 # data/: dataset format, writer and frame readers (DESIGN.md section 2: vision
 # value types and OpenCV only; never sim/).
 beamguide_module(beamguide_data data
-  SOURCES dataset.cc csv.cc raw_frames.cc dataset_writer.cc frame_source.cc prefetch_source.cc bench_runner.cc
+  SOURCES dataset.cc csv.cc raw_frames.cc dataset_writer.cc frame_source.cc prefetch_source.cc bench_runner.cc table.cc
     bench_agreement.cc
   PUBLIC beamguide_common beamguide_vision opencv_core yaml-cpp
   PRIVATE ${OpenCV_LIBS} Threads::Threads)

@@ -1,4 +1,5 @@
 #include "beamguide/data/bench_agreement.h"
+#include "beamguide/data/table.h"
 
 #include <algorithm>
 #include <atomic>
@@ -166,30 +167,15 @@ std::string AgreementTable(const std::vector<AgreementResult>& results, bool mar
       "detector",           "frames",           "detection_rate",       "compared",
       "median_distance_px", "max_distance_px",  "median_distance_d4sigma", "max_distance_d4sigma",
       "repeatable",         "repeat_max_diff_px", "us_per_frame",       "us_per_frame_median"};
-  auto num = [&](double v, int precision) {
-    if (std::isnan(v)) return std::string(markdown ? "-" : "");
-    if (!markdown) return FormatDouble(v);
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
-    return std::string(buf);
-  };
-  std::ostringstream out;
-  auto row = [&](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (markdown) out << "| " << cells[i] << " ";
-      else out << CsvCell(cells[i]) << (i + 1 < cells.size() ? "," : "");
-    }
-    out << (markdown ? "|\n" : "\n");
-  };
-  row(header);
-  if (markdown) row(std::vector<std::string>(header.size(), "---"));
+  ResultTable table(header, markdown);
+  auto num = [&](double v, int precision) { return table.Number(v, precision); };
   for (const auto& r : results) {
-    row({r.detector, std::to_string(r.frames), num(r.detection_rate, 4), std::to_string(r.compared),
+    table.Row({r.detector, std::to_string(r.frames), num(r.detection_rate, 4), std::to_string(r.compared),
          num(r.median_distance_px, 3), num(r.max_distance_px, 3), num(r.median_distance_d4sigma, 3),
          num(r.max_distance_d4sigma, 3), r.repeatable ? "yes" : "no", num(r.repeat_max_diff_px, 3),
          num(r.us_per_frame, 3), num(r.us_per_frame_median, 3)});
   }
-  return out.str();
+  return table.str();
 }
 
 }  // namespace beamguide::data

@@ -1,4 +1,5 @@
 #include "beamguide/data/bench_runner.h"
+#include "beamguide/data/table.h"
 
 #include <algorithm>
 #include <atomic>
@@ -262,24 +263,8 @@ std::string BenchTable(const std::vector<BenchResult>& results, bool markdown) {
                         "detection_rate", "false_detections", "us_per_frame", "us_per_frame_median"}) {
     header.push_back(h);
   }
-  auto num = [&](double v, int precision) {
-    if (!std::isfinite(v)) return std::string(markdown ? "-" : "");
-    if (!markdown) return FormatDouble(v);
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
-    return std::string(buf);
-  };
-  std::ostringstream out;
-  auto row = [&](const std::vector<std::string>& cells) {
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (markdown) out << "| ";
-      out << (markdown ? cells[i] : CsvCell(cells[i]));
-      out << (markdown ? " " : (i + 1 < cells.size() ? "," : ""));
-    }
-    out << (markdown ? "|\n" : "\n");
-  };
-  row(header);
-  if (markdown) row(std::vector<std::string>(header.size(), "---"));
+  ResultTable table(header, markdown);
+  auto num = [&](double v, int precision) { return table.Number(v, precision); };
   for (const auto& r : results) {
     std::vector<std::string> cells = {r.detector, r.condition.id};
     for (const auto& k : keys) cells.push_back(num(r.condition.Get(k, std::numeric_limits<double>::quiet_NaN()), 6));
@@ -290,12 +275,12 @@ std::string BenchTable(const std::vector<BenchResult>& results, bool markdown) {
     cells.push_back(num(r.crlb_px, 3));
     cells.push_back(num(r.rmse_over_crlb, 3));
     cells.push_back(num(r.detection_rate, 4));
-    cells.push_back(r.false_detections < 0 ? std::string(markdown ? "-" : "") : std::to_string(r.false_detections));
+    cells.push_back(r.false_detections < 0 ? table.Missing() : std::to_string(r.false_detections));
     cells.push_back(num(r.us_per_frame, 3));
     cells.push_back(num(r.us_per_frame_median, 3));
-    row(cells);
+    table.Row(cells);
   }
-  return out.str();
+  return table.str();
 }
 
 }  // namespace beamguide::data
