@@ -13,8 +13,6 @@ namespace beamguide::vision {
 
 namespace {
 
-BackgroundPlane AtLevel(const BackgroundPlane& b, int c) { return b.AtLevel(c); }
-
 struct Candidate {
   double snr = -1.0;
   int level = 1;
@@ -235,7 +233,7 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
   std::vector<double> level_snr(levels.size(), 0.0);  // the best candidate's SNR on each level
   level_snr[0] = best.snr;
   for (std::size_t k = 1; k < levels.size(); ++k) {
-    const Candidate c = BestOnLevel(scored[k], AtLevel(plane, factors[k]), a.noise_adu, factors[k]);
+    const Candidate c = BestOnLevel(scored[k], plane.AtLevel(factors[k]), a.noise_adu, factors[k]);
     level_snr[k] = c.snr;
     if (c.snr > best.snr) best = c;
   }
@@ -250,7 +248,7 @@ SpotAcquisition AcquireSpot(const ImageFrame& frame, const AcquisitionParams& pa
   int cu = best.u, cv = best.v;
   HalfMaxRegion r;
   for (;;) {
-    r = MeasureHalfMax(levels[k], AtLevel(plane, factors[k]), cu, cv);
+    r = MeasureHalfMax(levels[k], plane.AtLevel(factors[k]), cu, cv);
     if (r.touches_window && k + 1 < levels.size()) {
       cu /= 2;
       cv /= 2;

@@ -30,49 +30,57 @@ bool SizesTheDetector(const YAML::Node& config) {
   return false;
 }
 
-// Wraps the detector in the scale adapter (vision/adaptive_detector.h) unless
-// `adapt_scale: false`, or the config sizes it and does not say `adapt_scale: true`.
-template <class D>
-std::unique_ptr<SpotDetector> Build(const std::string& name, const YAML::Node& given, const CameraModel& camera) {
-  YAML::Node config = given && given.IsMap() ? YAML::Clone(given) : given;
-  bool adapt = !SizesTheDetector(config);
-  if (config && config.IsMap() && config["adapt_scale"]) {
-    try {
-      adapt = config["adapt_scale"].as<bool>();
-    } catch (const YAML::Exception&) {
-      throw ConfigError("detector '" + name + "'.adapt_scale: expected true or false");
-    }
-    config.remove("adapt_scale");
-  }
-  if (!adapt) return BuildFixed<D>(name, config, camera);
-  // thresholding detectors need a few dozen pixels in their region
-  const bool thresholds = name == "vpdot2" || name == "moments-binary";
-  std::vector<std::string> sigma_keys;
-  if (name == "gauss-mle") sigma_keys = {"sigma_px"};
-  if (name == "correlation") sigma_keys = {"template_sigma_px"};
-  if (name == "iwcog") sigma_keys = {"weight_sigma_px"};
-  return std::make_unique<detail::AdaptiveScaleDetector>(
-      name, config, camera, [name, camera](const YAML::Node& c) { return BuildFixed<D>(name, c, camera); },
-      thresholds ? 2.5 : detail::AdaptiveScaleDetector::kDesignSigmaPx, sigma_keys);
-}
-
 using Builder = std::function<std::unique_ptr<SpotDetector>(const std::string&, const YAML::Node&,
                                                             const CameraModel&)>;
 
+// How the scale adapter sizes a detector: the spot sigma a frame is binned to,
+// and the keys that take the binned spot's sigma (vision/adaptive_detector.h).
+struct Scaling {
+  double target_sigma_px = detail::AdaptiveScaleDetector::kDesignSigmaPx;
+  std::vector<std::string> sigma_keys;
+};
+
+// A builder that wraps the detector in the scale adapter unless
+// `adapt_scale: false`, or the config sizes it and does not say `adapt_scale: true`.
+template <class D>
+Builder Adaptive(Scaling scaling = {}) {
+  return [scaling](const std::string& name, const YAML::Node& given, const CameraModel& camera) {
+    YAML::Node config = given && given.IsMap() ? YAML::Clone(given) : given;
+    bool adapt = !SizesTheDetector(config);
+    if (config && config.IsMap() && config["adapt_scale"]) {
+      try {
+        adapt = config["adapt_scale"].as<bool>();
+      } catch (const YAML::Exception&) {
+        throw ConfigError("detector '" + name + "'.adapt_scale: expected true or false");
+      }
+      config.remove("adapt_scale");
+    }
+    if (!adapt) return BuildFixed<D>(name, config, camera);
+    return std::unique_ptr<SpotDetector>(std::make_unique<detail::AdaptiveScaleDetector>(
+        name, config, camera, [name, camera](const YAML::Node& c) { return BuildFixed<D>(name, c, camera); },
+        scaling.target_sigma_px, scaling.sigma_keys));
+  };
+}
+
+// thresholding detectors need a few dozen pixels in their region
+const Scaling kThresholding{2.5, {}};
+
 const std::vector<std::pair<std::string, Builder>>& Registry() {
   static const std::vector<std::pair<std::string, Builder>> registry = {
-      {"moments-binary", Build<MomentsBinaryDetector>},
-      {"cog", Build<CogDetector>},
-      {"cog-threshold", Build<CogThresholdDetector>},
-      {"iwcog", Build<IwcogDetector>},
-      {"gauss-mle", Build<GaussMleDetector>},
-      {"correlation", Build<CorrelationDetector>},
-      {"blob", Build<BlobDetector>},
-      {"vpdot2", Build<VpDot2Detector>},
+      {"moments-binary", Adaptive<MomentsBinaryDetector>(kThresholding)},
+      {"cog", Adaptive<CogDetector>()},
+      {"cog-threshold", Adaptive<CogThresholdDetector>()},
+      {"iwcog", Adaptive<IwcogDetector>({detail::AdaptiveScaleDetector::kDesignSigmaPx, {"weight_sigma_px"}})},
+      {"gauss-mle", Adaptive<GaussMleDetector>({detail::AdaptiveScaleDetector::kDesignSigmaPx, {"sigma_px"}})},
+      {"correlation",
+       Adaptive<CorrelationDetector>({detail::AdaptiveScaleDetector::kDesignSigmaPx, {"template_sigma_px"}})},
+      {"blob", Adaptive<BlobDetector>()},
+      {"vpdot2", Adaptive<VpDot2Detector>(kThresholding)},
       {"iso11146", BuildFixed<Iso11146Detector>},  // scale-adaptive by itself
   };
   return registry;
 }
+
 
 }  // namespace
 
