@@ -26,8 +26,9 @@
 //                friction f_l = link_friction_n_m * clamp(qd / link_friction_smoothing_rad_s, -1, 1)
 //                (Coulomb, regularised to viscous below the smoothing speed so that the explicit
 //                step stays stable; it is what stops the link somewhere inside the dead band)
-// The motor side is integrated by this class (its Coulomb friction f_m with
-// exact stick-slip); the link side is Bullet's. Encoders read the motor side,
+// The motor side is integrated by one Drive block per joint (drive.h; its
+// Coulomb friction f_m with exact stick-slip); the link side is Bullet's
+// (arm_multibody.h). Encoders read the motor side,
 // so joint feedback cannot see the backlash. The rotor's inertial reaction on
 // link 1 is neglected (J_m2 is small against joint 1's inertia).
 //
@@ -52,6 +53,10 @@
 // 512-count encoder.
 //   koren1987:       6 Hz, 8.333 N/mm (5 N -> 0.6 mm), 4 segments  -> tip mass 5.38 kg
 //   koren1987-rigid: 20 Hz, 92.59 N/mm (same masses), 2 segments   -> tip mass 5.39 kg
+//
+// Files: arm_model.h (calibration, modes, step limit; no Bullet), drive.h
+// (motor, gear, backlash, friction), arm_multibody.h (Bullet), arm_params.cc
+// (checks, presets), arm_plant.cc (the step and the state put out).
 //
 // Manufacturing tolerances: the plant's true link lengths, joint zero offsets
 // and link-2 mounting angle differ from the nominal control::TwoLinkGeometry by
@@ -216,6 +221,8 @@ class ArmPlant {
       v.Child("joint2", joint2);
     }
     // Checks every field, calibrates the link and checks the step for stability.
+    // The model this builds is cached (keyed by every field), so an ArmPlant
+    // made from validated Params does not calibrate again.
     void Validate() const;
 
     // "koren1987" (flexible link 2) or "koren1987-rigid" (the original arm).
