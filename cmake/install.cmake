@@ -25,6 +25,7 @@ set(_share ${CMAKE_INSTALL_DATADIR}/beamguide)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${_share}/scripts USE_SOURCE_PERMISSIONS
         PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/loop/scenarios/ DESTINATION ${_share}/scenarios)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/arm/presets/ DESTINATION ${_share}/arm_presets)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/optics/examples/ DESTINATION ${_share}/optics)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/samples/ DESTINATION ${_share}/samples)
 install(FILES ${PROJECT_SOURCE_DIR}/data/FORMAT.md ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

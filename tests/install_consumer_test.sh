@@ -10,7 +10,8 @@ cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
 # the layout a user gets
 for f in bin/beamguide include/beamguide/vision/spot_detector.h include/beamguide/common/errors.h \
          lib/cmake/beamguide/beamguideConfig.cmake lib/cmake/beamguide/beamguideConfigVersion.cmake \
-         share/beamguide/scripts/plot_run.py share/beamguide/scenarios/impulse_endpoint.yaml; do
+         share/beamguide/scripts/plot_run.py share/beamguide/scenarios/impulse_endpoint.yaml \
+         share/beamguide/arm_presets/koren1987.yaml share/beamguide/arm_presets/koren1987-rigid.yaml; do
   [ -e "$tmp/prefix/$f" ] || { echo "install: $f missing"; exit 1; }
 done
 [ ! -e "$tmp/prefix/include/common" ] || { echo "install: a generic include/common"; exit 1; }

@@ -1,6 +1,12 @@
 // ArmPlant's parameters: the range checks of every block, Params::Validate()
 // (through the shared model, so that a plant built from validated Params
-// does not calibrate again) and the presets.
+// does not calibrate again) and the presets, which are YAML files in
+// <share>/arm_presets (sim/arm/presets in the sources).
+#include <algorithm>
+#include <filesystem>
+
+#include "beamguide/common/config_reader.h"
+#include "beamguide/common/share_dir.h"
 #include "beamguide/sim/arm/arm_model.h"
 #include "beamguide/sim/arm/arm_plant.h"
 
@@ -63,55 +69,48 @@ void ArmPlant::JointParams::Validate(const std::string& prefix) const {
 // stability do, so Validate() builds it (once: the plant takes it from the cache).
 void ArmPlant::Params::Validate() const { SharedArmModel(*this); }
 
-std::vector<std::string> ArmPlant::Params::PresetNames() { return {"koren1987", "koren1987-rigid"}; }
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string PresetDir() {
+  const std::string share = ShareDir();
+  if (share.empty()) {
+    throw InputError("arm presets: the share folder (<prefix>/share/beamguide) is not found; set BEAMGUIDE_SHARE_DIR");
+  }
+  return share + "/arm_presets";
+}
+
+}  // namespace
+
+std::vector<std::string> ArmPlant::Params::PresetNames() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(PresetDir(), ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
 
 ArmPlant::Params ArmPlant::Params::Preset(const std::string& name) {
-  Params p;
-  // joint 1: stiff, no backlash, no encoder in endpoint mode (paper)
-  p.joint1.motor_inertia_kg_m2 = 0.3;
-  p.joint1.torque_limit_n_m = 150.0;
-  p.joint1.velocity_gain_n_m_s_per_rad = 400.0;
-  p.joint1.velocity_integral_gain_n_m_per_rad = 8000.0;
-  p.joint1.gear_stiffness_n_m_per_rad = 2.0e5;
-  p.joint1.gear_damping_ratio = 0.2;
-  p.joint1.backlash_rad = 0.0;
-  p.joint1.motor_friction_n_m = 2.0;
-  p.joint1.link_friction_n_m = 1.0;
-  p.joint1.link_friction_smoothing_rad_s = 0.01;
-  p.joint1.encoder_enabled = false;
-  // joint 2: 512-count encoder on the motor side, backlash in the transmission
-  p.joint2.motor_inertia_kg_m2 = 0.08;
-  p.joint2.torque_limit_n_m = 60.0;
-  p.joint2.velocity_gain_n_m_s_per_rad = 150.0;
-  p.joint2.velocity_integral_gain_n_m_per_rad = 3000.0;
-  p.joint2.gear_stiffness_n_m_per_rad = 1.0e5;
-  p.joint2.gear_damping_ratio = 0.2;
-  // a 0.08 mm dead band at the tip: a visible steady error under joint control,
-  // small enough that 5 N under joint control stays at the paper's ~0.6 mm
-  // (0.60 link + 0.04 half dead band + 0.03 gear)
-  p.joint2.backlash_rad = 0.006 * kPi / 180.0;
-  p.joint2.motor_friction_n_m = 1.0;
-  p.joint2.link_friction_n_m = 0.5;
-  p.joint2.link_friction_smoothing_rad_s = 0.05;
-  p.joint2.encoder_enabled = true;
-  p.joint2.encoder.counts_per_rev = 512;
-  // a lightly damped aluminium link: joint control's impulse vibration then
-  // takes about the paper's 1.2 s to fall inside 0.12 mm
-  p.link2.damping_ratio = 0.02;
-  p.link2.higher_modes_damping_ratio = 0.02;
-  if (name == "koren1987") {
-    p.link2.first_mode_hz = 6.0;
-    p.link2.tip_stiffness_n_per_mm = 5.0 / 0.6;  // 5 N -> 0.6 mm
-  } else if (name == "koren1987-rigid") {
-    // the original arm: 20 Hz with the same masses, so the stiffness scales with (20/6)^2
-    p.link2.first_mode_hz = 20.0;
-    p.link2.segments = 2;  // its stiffer hinges would need a smaller step with 4
-    p.link2.tip_stiffness_n_per_mm = 5.0 / 0.6 * (20.0 / 6.0) * (20.0 / 6.0);
-  } else {
-    std::string names;
-    for (const auto& n : PresetNames()) names += (names.empty() ? "" : ", ") + n;
-    throw ConfigError("preset: unknown arm preset '" + name + "' (known: " + names + ")");
+  const std::vector<std::string> names = PresetNames();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw ConfigError("preset: unknown arm preset '" + name + "' (known: " + (known.empty() ? "none" : known) +
+                      "; in " + PresetDir() + ")");
   }
+  const std::string path = PresetDir() + "/" + name + ".yaml";
+  const YAML::Node root = LoadYamlFile(path);
+  if (!root.IsMap()) throw ConfigError(path + ": expected a map of arm keys");
+  // A key the file leaves out keeps its default (arm_plant.h). Not validated
+  // here, as a preset is usually overridden next (scenario, --set) and then
+  // validated by LoadParams; the tests build every shipped preset.
+  Params p;
+  ParamsLoader loader(root, path);
+  p.VisitFields(loader);
+  loader.Finish();
   return p;
 }
 

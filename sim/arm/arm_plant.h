@@ -46,13 +46,16 @@
 // gear_damping_ratio = 0 its impacts gain energy (a few % per second at the
 // default step); with the presets' 0.2 they dissipate (tested).
 //
-// Presets (Params::Preset): both have L1 = 0.30 m, L2 = 0.75 m, link 1 4 kg +
-// 3 kg elbow, link 2 2 kg beam + 1 kg hub, step 0.2 ms, zeta = 0.02, q0 = (0, 90 deg),
+// Presets (Params::Preset): YAML files in <prefix>/share/beamguide/arm_presets
+// (sim/arm/presets in the sources), found through common/share_dir.h. Both
+// shipped ones have L1 = 0.30 m, L2 = 0.75 m, link 1 4 kg + 3 kg elbow, link 2
+// 2 kg beam + 1 kg hub, step 0.2 ms, zeta = 0.02, q0 = (0, 90 deg),
 // joint 1: J_m 0.3 kg m^2, 150 N m, no backlash, no encoder; joint 2: J_m 0.08 kg m^2,
 // 60 N m, Kp 150 N m s/rad, Ki 3000 N m/rad, gear 1e5 N m/rad, backlash 0.006 deg,
 // 512-count encoder.
 //   koren1987:       6 Hz, 8.333 N/mm (5 N -> 0.6 mm), 4 segments  -> tip mass 5.38 kg
 //   koren1987-rigid: 20 Hz, 92.59 N/mm (same masses), 2 segments   -> tip mass 5.39 kg
+// (tip masses: `beamguide arm inspect --preset NAME --json`, tip_mass_kg)
 //
 // Files: arm_model.h (calibration, modes, step limit; no Bullet), drive.h
 // (motor, gear, backlash, friction), arm_multibody.h (Bullet), arm_params.cc
@@ -225,7 +228,9 @@ class ArmPlant {
     // made from validated Params does not calibrate again.
     void Validate() const;
 
-    // "koren1987" (flexible link 2) or "koren1987-rigid" (the original arm).
+    // A preset file from the share folder: "koren1987" (flexible link 2),
+    // "koren1987-rigid" (the original arm), or any other *.yaml there.
+    // Unknown name: ConfigError listing the known ones.
     static Params Preset(const std::string& name);
     static std::vector<std::string> PresetNames();
   };
