@@ -1,7 +1,9 @@
 // Joint speed and acceleration limits applied to a joint speed reference.
 //
-// Both limits scale the whole vector (or the whole change) by one factor, so a
-// limited command still moves the tool in the direction the law asked for.
+// Both limits scale by one factor: the speed limit the whole requested vector
+// (a speed-limited command still moves the tool in the direction the law asked
+// for), the acceleration limit the whole change from the previous output (the
+// command turns toward the request along a straight line in joint space).
 #pragma once
 
 #include <Eigen/Core>
