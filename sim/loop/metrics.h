@@ -10,6 +10,8 @@ namespace beamguide::sim {
 double SettleTime(const std::vector<double>& t_s, const std::vector<double>& error, double from_s,
                   double band);
 
+// Windows [t0, t1] include both ends; a window without a sample gives NaN
+// (mean, RMS) or 0 (peak).
 // Mean of `error` (signed) over [t0, t1].
 double MeanOver(const std::vector<double>& t_s, const std::vector<double>& error, double t0_s, double t1_s);
 // Largest |error| over [t0, t1].

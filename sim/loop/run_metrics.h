@@ -21,12 +21,14 @@ struct RunMetrics {
   double lag_constant_y_mm = 0.0;       // mean e_y there (across it)
   double final_error_mm = 0.0;       // |e| at the end
   int losses = 0;                    // tracking -> lost transitions
-  bool reacquired = false;           // back to tracking after the last loss
+  bool reacquired = false;           // back to tracking after the last loss (also true without a
+                                     // loss when the run ever switched into tracking)
   double lost_at_s = -1.0;           // first loss (-1: none)
   double reacquired_at_s = -1.0;     // first return to tracking after it (-1: none)
   double realtime_factor = 0.0;      // simulated seconds per wall second
 };
 
+// A run without samples gives the defaults above (all 0, no loss).
 RunMetrics ComputeMetrics(const Scenario& scenario, const RunResult& result);
 
 }  // namespace beamguide::sim
