@@ -288,7 +288,7 @@ const CommandRegistrar kBench(
       sub.add_flag("--skip-bad-frames", args->skip_bad_frames, "warn about and skip bad frames of --dataset");
       sub.add_flag("--quiet", args->quiet, "no progress on stderr");
       sub.add_flag("--exact-crlb", args->exact_crlb,
-                   "exact Poisson x Gaussian CRLB per frame (about 50 ms a frame) instead of the shifted-Poisson one");
+                   "exact Poisson x Gaussian CRLB per frame (slow: a numerical integral per pixel) instead of the shifted-Poisson one");
       return [args, frames]() {
         RequireAtLeast(frames, args->frames, 1, "bench");
         return RunBenchCommand(*args);

@@ -211,7 +211,7 @@ std::vector<data::FrameRecord> Sweep::RenderCondition(std::size_t i) const {
   rp.ambient_e_per_px_per_s = c.background / rp.exposure_s;
   // the signal of 1 mW, from a probe without background or read noise: the
   // signal depends on the optics only, and the noise tables are what makes a
-  // renderer slow to build (about 8 ms at 50 e-/px)
+  // renderer slow to build
   sim::CameraRenderer::Params probe = rp;
   probe.beam_power_w = 1e-3;
   probe.ambient_e_per_px_per_s = 0.0;

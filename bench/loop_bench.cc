@@ -1,5 +1,5 @@
 // Real-time factor of the image-in-loop closed loop: 128 x 128 camera at the
-// 0.8 ms control rate, flexible koren1987 arm, cog detector (issue target:
+// 0.8 ms control rate, flexible koren1987 arm, cog detector (the target:
 // at least 10x faster than real time on one core). Counters give the split.
 #include <benchmark/benchmark.h>
 

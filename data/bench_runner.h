@@ -72,7 +72,7 @@ struct SensorNoise {
 SensorNoise NoiseOf(const DatasetManifest& manifest, const DatasetCondition& condition);
 // The per-axis Cramer-Rao bound of one frame (sd_u, sd_v); false if unknown
 // (no spot, or the background is not known).
-// `exact` selects vision::CrlbNoise::kExact (about 50 ms a frame); the default is
+// `exact` selects vision::CrlbNoise::kExact (a numerical integral per pixel: slow); the default is
 // kShiftedPoisson (Huang 2013: Fisher information 1 / (mu + rn^2) per pixel, microseconds).
 bool FrameCrlb(const vision::SpotTruth& truth, const SensorNoise& noise, double& sd_u_px, double& sd_v_px,
                bool exact = false);

@@ -14,7 +14,7 @@ std::string FormatDouble(double value) {
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
   char buf[32];
   // the shortest of %.15g .. %.17g that round-trips; std::to_chars with a
-  // precision prints exactly what printf("%.*g") prints, about 10x faster
+  // precision prints exactly what printf("%.*g") prints, and faster
   // (a recorded frame's row holds a dozen doubles)
   std::to_chars_result r{buf, std::errc()};
   for (int precision = 15; precision <= 17; ++precision) {

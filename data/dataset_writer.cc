@@ -73,8 +73,8 @@ DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest, Param
     throw InputError("cannot write " + csv_path);
   }
 
-  // Huffman-only deflate: on noisy 12-bit frames it compresses as well as the
-  // default strategy (about 11 kB for 128x128) at about half the encoding time
+  // Huffman-only deflate: on noisy 12-bit frames it compresses about as well as
+  // the default strategy (the noise leaves LZ77 little to match) in less time
   png_flags_ = {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression, cv::IMWRITE_PNG_STRATEGY,
                 params_.huffman_only ? cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY : cv::IMWRITE_PNG_STRATEGY_DEFAULT};
   if (params_.background) worker_ = std::thread([this] { WorkerLoop(); });

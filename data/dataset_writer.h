@@ -48,7 +48,7 @@ class DatasetWriter {
  public:
   struct Params {
     int png_compression = 1;     // 0..9; 1 is fast and still lossless
-    bool huffman_only = true;    // zlib Z_HUFFMAN_ONLY: about 2x faster, same size on noisy frames
+    bool huffman_only = true;    // zlib Z_HUFFMAN_ONLY: faster, about the same size on noisy frames
     bool overwrite = false;      // replace an existing dataset folder's files
     bool background = true;      // encode and write on a worker thread
     int queue_frames = 256;      // frames waiting for the worker before Append blocks

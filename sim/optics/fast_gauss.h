@@ -1,6 +1,6 @@
 // Fast standard-normal CDF and density for the renderers: cubic Hermite
 // interpolation of exact values (std::erfc) on a grid of 1/64 over [-9, 9];
-// absolute error below 1e-9, about 2-3 ns a call. Outside the grid the CDF is
+// absolute error below 1e-9, no transcendental call. Outside the grid the CDF is
 // 0 or 1 and the density 0 (both below 1e-18 there).
 #pragma once
 
