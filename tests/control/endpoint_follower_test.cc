@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 
 #include "ideal_arm.h"
 
@@ -72,9 +73,10 @@ TEST(EndpointFollower, IntegralActionRemovesTheLag) {
   p.ki_x_per_s2 = 200.0;
   p.ki_y_per_s2 = 200.0;
   const RunResult r = Follow(p, {0.06, -0.08}, 3.0);
-  // The lag of v / kp = 3.3 mm is gone. What remains (measured 0.078 mm) is the
-  // type-2 loop's acceleration error: v_T turns with the arm (omega ~ 0.13 rad/s),
-  // so a_T ~ omega v = 0.013 m/s^2 and e ~ a_T / ki = 0.065 mm.
+  // The lag of v / kp = 3.3 mm is gone. What remains (printed) is the type-2
+  // loop's acceleration error: v_T turns with the arm (omega ~ 0.13 rad/s), so
+  // a_T ~ omega v = 0.013 m/s^2 and e ~ a_T / ki = 0.065 mm.
+  std::printf("integral action: final offset %.4f mm\n", r.final_offset_T.norm() * 1e3);
   EXPECT_LT(r.final_offset_T.norm(), 0.1e-3);
 }
 

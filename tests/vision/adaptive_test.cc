@@ -152,8 +152,8 @@ TEST(AdaptiveDetectors, KeepTheMainSpotBesideAReflection) {
     const int size = sigma < 10 ? 160 : 320;
     const ImageFrame frame = Frame(size, sigma, 4e4 * sigma * sigma, 50.0, 0.0, 11, 16, true);
     // not iso11146: an ISO centroid takes whatever lies in its area of three
-    // beam diameters, a reflection included (measured: 0.34 px toward it at
-    // sigma 6, 23 px at sigma 20 where the reflection overlaps the area)
+    // beam diameters, a reflection included (it moves toward it, by far more
+    // at sigma 20, where the reflection overlaps that area, than at sigma 6)
     for (const std::string name : {"cog", "gauss-mle", "blob"}) {
       auto det = MakeSpotDetector(name, camera);
       const SpotMeasurement m = det->Detect(frame);

@@ -1,8 +1,8 @@
 // cog's window follows the spot: with the window centred on the brightest
 // pixel, a spot on a pixel corner (x.5, y.5, where the closed loop holds it)
 // sees a window 0.5 px off-centre and the truncated Gaussian pulls the
-// centroid ~0.06 px toward the peak pixel (RMSE 8.8x the CRLB on a closed-loop
-// recording). The window is now re-centred on the sub-pixel estimate with
+// centroid ~0.06 px toward the peak pixel (RMSE several times the CRLB on a
+// closed-loop recording). The window is now re-centred on the sub-pixel estimate with
 // fractional edge pixels until it moves < recentre_tolerance_px.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -84,10 +84,11 @@ Result Measure(const std::string& name, const YAML::Node& extra, double u, doubl
 
 constexpr int kFrames = 1000;
 
-// RMSE/CRLB measured on these seeds (1000 frames each, CRLB 0.0071 px):
-//                          corner (63.5)  centre (64.0)  quarter (64.25)
-//   window on peak pixel       8.39          0.99           3.9 (500 frames)
-//   re-centred (default)       1.064         1.067          1.08
+// RMSE/CRLB (CRLB 0.0071 px) as these tests print it
+// (vision_test --gtest_filter='CogWindow.*' --gtest_also_run_disabled_tests):
+//                          corner  centre  quarter pixel
+//   window on peak pixel    8.42    0.91    3.91   (Explore: 500 frames, phases 0.5, 0, 0.25)
+//   re-centred (default)    1.064   1.067   1.069  (CornerAsAccurateAsCentre: 1000 frames)
 // (the old window is "right" at a pixel centre only: its truncation shrinks
 // the estimate toward the peak pixel, which there is the truth.)
 TEST(CogWindow, CornerAsAccurateAsCentre) {
@@ -115,7 +116,7 @@ TEST(CogWindow, BlobAtCorner) {
   const YAML::Node none = YAML::Load("{}");
   const Result corner = Measure("blob", none, 63.5, 63.5, 300, 104);
   ASSERT_EQ(corner.found, 300);
-  EXPECT_LT(corner.ratio, 1.25);  // 8.6 with the window on the peak pixel
+  EXPECT_LT(corner.ratio, 1.25);  // like cog, several times that with the window on the peak pixel
 }
 
 // recentre_passes 0 keeps the window on the peak pixel (the old estimate);

@@ -65,7 +65,7 @@ TEST(Crlb, StandardCaseAgainstApproximations) {
   EXPECT_NEAR(shifted / exact, 1.0, 0.01);   // the shifted Poisson is a close approximation
   EXPECT_LT(poisson, exact);                 // ignoring read noise flatters the bound
   // Mortensen's closed form (infinite window, read noise folded into b)
-  EXPECT_NEAR(mortensen / exact, 1.0, 0.02);  // measured: 0.07240 against 0.07239
+  EXPECT_NEAR(mortensen / exact, 1.0, 0.02);  // both printed above
   EXPECT_GT(lsq, mortensen);                 // least squares is less efficient than MLE
 }
 

@@ -129,16 +129,17 @@ TEST(SpotDetectorFactory, NamesAndErrors) {
 
 TEST(SpotDetectors, AccuracyAgainstCrlb) {
   // Bounds on RMSE / CRLB (exact bound 0.0724 px for sigma 1.5 px, 1000 e-,
-  // 10 e-/px, 2 e- read noise, 11 x 11 window). gauss-mle: the 10%.
-  // The others: measured ratio at 1000 frames on this seed (gauss-mle 2000), plus ~10%:
-  //  - cog 1.07 (7x7 window re-centred on the estimate: background noise
-  //    weighted by x^2 of the window; 1.21 with the window on the peak pixel,
+  // 10 e-/px, 2 e- read noise, 11 x 11 window). gauss-mle: within 10% (an
+  // efficient estimator). The others: the ratio at 1000 frames on this seed,
+  // plus 10-20% (this test prints each ratio: vision_test --gtest_filter=SpotDetectors.AccuracyAgainstCrlb):
+  //  - cog 1.067 (7x7 window re-centred on the estimate: background noise
+  //    weighted by x^2 of the window; more with the window on the peak pixel,
   //    whose truncation bias grows with the sub-pixel phase, cog_window_test.cc),
-  //  - cog-threshold 1.11 and iwcog 1.10 (both suppress the background pixels),
-  //  - correlation 1.08 (the NCC peak is close to a matched filter; the
+  //  - cog-threshold 1.077 and iwcog 1.076 (both suppress the background pixels),
+  //  - correlation 1.054 (the NCC peak is close to a matched filter; the
   //    log-parabola interpolation costs a little),
-  //  - blob 1.07 (it measures like cog, around its chosen component),
-  //  - moments-binary 2.36 and vpdot2 2.32 (binary area centroids: each pixel
+  //  - blob 1.067 (it measures like cog, around its chosen component),
+  //  - moments-binary 2.338 and vpdot2 2.259 (binary area centroids: each pixel
   //    counts 0 or 1, so the information in the grey levels is thrown away).
   const std::map<std::string, double> bound = {
       {"gauss-mle", 1.10},     {"cog", 1.20},          {"cog-threshold", 1.25}, {"iwcog", 1.25},

@@ -162,7 +162,7 @@ TEST(RealData, DetectorsAgree) {
     // Tolerance: these beams are not Gaussian (rings, flat tops, fringes, a
     // tilted background), so the estimators weight the profile differently:
     // binary moments and vpDot2 see only the part above their threshold.
-    // Allowed: 0.2 sigma + 2 px; measured worst: 0.46 of that (moments-binary).
+    // Allowed: 0.2 sigma + 2 px (the worst distance / tolerance is printed below).
     const double tol = 0.2 * iso.sigma + 2.0;
     for (const auto& [n, m] : found) {
       const double d = std::hypot(m.u_px - mu, m.v_px - mv);

@@ -242,7 +242,7 @@ TEST(ArmPlant, BacklashLeavesASteadyStateErrorAfterAnImpulseUnderJointControl) {
     EXPECT_NEAR(later, along, 0.005e-3);
   }
   // visibly off centre: at least half of the half dead band at the tip
-  // (0.039 mm for the paper arm's 0.006 deg; measured up to 0.032 mm)
+  // (0.039 mm for the paper arm's 0.006 deg; this test prints each steady error)
   EXPECT_GT(largest, 0.25 * p.joint2.backlash_rad * p.geometry.true_link2_m());
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <string>
 
 namespace beamguide::sim {
@@ -61,7 +62,9 @@ TEST(Identify, TheFlexibleAxisResonatesNearFourHertzWhileSliding) {
   EXPECT_GT(r.margins.resonance_gain, 1.8);
   EXPECT_LT(r.margins.resonance_gain, 3.0);
   EXPECT_LT(std::abs(r.points.back().h), 0.4);  // well past it
-  // a second-order resonance describes it (measured 4.37 Hz, damping 0.222)
+  // a second-order resonance describes it (the fit is printed)
+  std::printf("across link 2: resonance %.2f Hz, fit %.2f Hz, damping %.3f\n", r.margins.resonance_hz,
+              r.fit.frequency_hz, r.fit.damping_ratio);
   EXPECT_GT(r.fit.frequency_hz, 3.8);
   EXPECT_LT(r.fit.frequency_hz, 4.8);
   EXPECT_GT(r.fit.damping_ratio, 0.15);

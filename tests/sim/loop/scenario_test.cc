@@ -127,13 +127,15 @@ TEST(Scenario, MeasuredOffsetFollowsTheTrueOffset) {
 
 
 // The same loop closes on a PSD and on a quad cell: the measured offset
-// follows the truth, and the impulse settles faster than joint control does
-// (measured 0.70 s for both, joint control 1.14 s).
+// follows the truth, and the impulse settles within 1 s, faster than joint
+// control's 1-1.4 s (PaperExperiments.ImpulseEndpointSettlesFasterThanJointControl);
+// each prints its settle time.
 TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
   for (const char* name : {"impulse_endpoint_psd", "impulse_endpoint_quad"}) {
     const Scenario s = LoadScenario(kDir + "/" + name + ".yaml");
     const RunResult r = RunScenario(s);
     const RunMetrics m = ComputeMetrics(s, r);
+    std::printf("%s: settles in %.2f s\n", name, m.settle_time_s);
     EXPECT_LT(m.settle_time_s, 1.0) << name;
     EXPECT_EQ(m.losses, 0) << name;
     EXPECT_LT(WorstMeasurementError(r), 0.03e-3) << name;
