@@ -1,7 +1,7 @@
 beamguide_module(beamguide_common common
-  SOURCES atomic_file.cc config_reader.cc revision.cc share_dir.cc
+  SOURCES atomic_file.cc config_reader.cc revision.cc share_dir.cc task_pool.cc
   PUBLIC yaml-cpp
-  PRIVATE ${CMAKE_DL_LIBS})
+  PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_definitions(beamguide_common PUBLIC BEAMGUIDE_VERSION="${PROJECT_VERSION}")
 # the git revision, refreshed at every build (common/revision.cmake)
 set(BEAMGUIDE_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/beamguide_revision.h)

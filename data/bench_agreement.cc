@@ -2,18 +2,13 @@
 #include "beamguide/data/table.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
-#include <functional>
 #include <limits>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
-#include "beamguide/common/threads.h"
+#include "beamguide/common/task_pool.h"
 #include "beamguide/data/bench_runner.h"
 #include "beamguide/data/csv.h"
 #include "beamguide/vision/spot_detector.h"
@@ -116,30 +111,6 @@ AgreementResult Summarise(const std::string& name, const Pass& pass, const Pass&
   return r;
 }
 
-// Runs work(i) for i in [0, count) on up to `threads` threads; rethrows the first error.
-void ParallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::exception_ptr error;
-  auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) {
-      try {
-        work(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        next = count;
-      }
-    }
-  };
-  const int most = std::max(1, std::min<int>(MaxWorkerThreads(), static_cast<int>(count)));
-  std::vector<std::thread> pool;
-  StartThreads(pool, static_cast<std::size_t>(std::clamp(threads, 1, most) - 1), worker, [&] { next = count; });
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 }  // namespace
 
 std::vector<AgreementResult> RunAgreement(const DatasetManifest& manifest, const std::vector<FrameRecord>& frames,
@@ -152,7 +123,7 @@ std::vector<AgreementResult> RunAgreement(const DatasetManifest& manifest, const
     vision::MakeSpotDetector(n, BenchDetectorConfig(n, manifest, DatasetCondition{}, options.detector_config), camera);
   }
   std::vector<Pass> passes(names.size());
-  ParallelFor(names.size(), options.threads, [&](std::size_t i) {
+  RunTasks(names.size(), options.threads, [&](std::size_t i) {
     passes[i] = RunDetector(names[i], manifest, frames, camera, options.detector_config);
   });
   const Pass& reference =

@@ -2,16 +2,14 @@
 #include "beamguide/data/table.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "beamguide/common/errors.h"
-#include "beamguide/common/threads.h"
+#include "beamguide/common/task_pool.h"
 #include "beamguide/data/csv.h"
 #include "beamguide/vision/accuracy_stats.h"
 #include "beamguide/vision/crlb.h"
@@ -194,51 +192,21 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
   for (std::size_t g = 0; g < groups.size(); ++g) {
     for (std::size_t d = 0; d < options.detectors.size(); ++d) tasks.push_back({d, g});
   }
-  // at most one thread per task (and no more than the system sensibly runs)
-  const int most = std::max(1, std::min<int>(MaxWorkerThreads(), static_cast<int>(tasks.size())));
-  const int threads = std::clamp(options.threads, 1, most);
   // the bounds of every group, in parallel too
   std::vector<Bounds> bounds(groups.size());
-  {
-    std::atomic<std::size_t> next_group{0};
-    auto bound_work = [&] {
-      for (std::size_t g; (g = next_group.fetch_add(1)) < groups.size();) bounds[g] = GroupBounds(manifest, groups[g], options.exact_crlb);
-    };
-    std::vector<std::thread> pool;
-    StartThreads(pool, std::min(static_cast<std::size_t>(threads - 1), groups.size()), bound_work,
-                 [&] { next_group = groups.size(); });
-    bound_work();
-    for (auto& t : pool) t.join();
-  }
+  RunTasks(groups.size(), options.threads,
+           [&](std::size_t g) { bounds[g] = GroupBounds(manifest, groups[g], options.exact_crlb); });
   std::vector<BenchResult> results(tasks.size());
-  std::atomic<std::size_t> next{0};
   std::mutex mutex;
   int done = 0;
-  std::exception_ptr error;
-  auto work = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= tasks.size()) return;
-      const std::string& name = options.detectors[tasks[i].detector];
-      const Group& group = groups[tasks[i].group];
-      try {
-        results[i] = RunTask(name, group, bounds[tasks[i].group], manifest, camera, options);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        next = tasks.size();
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      ++done;
-      if (options.progress) options.progress(done, static_cast<int>(tasks.size()), name, group.condition.id);
-    }
-  };
-  std::vector<std::thread> pool;
-  StartThreads(pool, static_cast<std::size_t>(threads - 1), work, [&] { next = tasks.size(); });
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  RunTasks(tasks.size(), options.threads, [&](std::size_t i) {
+    const std::string& name = options.detectors[tasks[i].detector];
+    const Group& group = groups[tasks[i].group];
+    results[i] = RunTask(name, group, bounds[tasks[i].group], manifest, camera, options);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (options.progress) options.progress(done, static_cast<int>(tasks.size()), name, group.condition.id);
+  });
   // detector-major order: every condition of the first detector, then the next
   std::vector<BenchResult> ordered;
   for (std::size_t d = 0; d < options.detectors.size(); ++d) {

@@ -1,5 +1,5 @@
 // The detector benchmark: every chosen detector on the same in-memory frames,
-// per condition of the set, in parallel (std::thread) on the available cores.
+// per condition of the set, in parallel (RunTasks, common/task_pool.h) on the available cores.
 //
 //   data::BenchOptions opt;  opt.detectors = vision::SpotDetectorNames();  opt.threads = 2;
 //   auto results = data::RunBench(manifest, frames, opt);   // detector x condition
