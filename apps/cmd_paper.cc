@@ -17,6 +17,7 @@
 #include "beamguide/common/share_dir.h"
 #include "beamguide/common/shell_quote.h"
 #include "beamguide/sim/loop/paper.h"
+#include "beamguide/sim/loop/run_folder.h"
 
 namespace beamguide::apps {
 namespace {
@@ -35,7 +36,9 @@ int RunPaperCommand(const PaperOptions& o) {
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
   const auto t0 = std::chrono::steady_clock::now();
-  sim::RunPaper(runs, o.out, threads, !o.no_plots);
+  sim::PaperRunDone plot_run;
+  if (!o.no_plots) plot_run = [](const sim::PaperRun&, const std::string& folder) { sim::PlotRunFolder(folder); };
+  sim::RunPaper(runs, o.out, threads, plot_run);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // real-time factor of one image-in-loop run on one core: simulated / wall, summed
   double simulated = 0.0, run_wall = 0.0;

@@ -1,35 +1,25 @@
-// The paper's experiments (Koren & Shoham 1987, section 4), each run with
-// joint control and with endpoint control, and the numbers of "paper vs
-// beamguide".
+// `beamguide paper`: the runs of paper_runs.h, run in parallel, each leaving
+// its run folder; paper_table.h says what is quoted from them and
+// paper_report.h writes summary.json and report.md.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
-#include "beamguide/sim/loop/run_metrics.h"
-#include "beamguide/sim/loop/scenario.h"
+#include "beamguide/sim/loop/paper_prediction.h"
+#include "beamguide/sim/loop/paper_report.h"
+#include "beamguide/sim/loop/paper_runs.h"
+#include "beamguide/sim/loop/paper_table.h"
 
 namespace beamguide::sim {
 
-struct PaperRun {
-  std::string key;       // folder name, e.g. "impulse_joint"
-  std::string scenario;  // file in the scenario folder
-  Scenario loaded;
-  RunMetrics metrics;
-  double wall_s = 0.0;
-};
+// Called on a worker thread when a run's folder is complete (e.g. to plot it).
+using PaperRunDone = std::function<void(const PaperRun& run, const std::string& folder)>;
 
-// The runs of `beamguide paper`, in order.
-std::vector<PaperRun> PaperRuns(const std::string& scenario_dir);
-
-// Runs them (on up to `threads` threads) and writes each run folder under `out`.
-void RunPaper(std::vector<PaperRun>& runs, const std::string& out, int threads, bool plots);
-
-// summary.json (the issue's schema) and report.md ("paper vs beamguide").
-std::string PaperSummaryJson(const std::vector<PaperRun>& runs, double realtime_factor);
-std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double realtime_factor, double wall_s);
-
-// Predicted miss of joint control from the tolerance scenario's geometry errors (m).
-double PredictedToleranceMiss(const Scenario& joint_scenario);
+// Runs `runs` on up to `threads` threads, fills their metrics and, unless `out`
+// is empty, writes each run folder out/<key> and then calls `on_done`. The
+// first error is rethrown once every run in flight has ended.
+void RunPaper(std::vector<PaperRun>& runs, const std::string& out, int threads, const PaperRunDone& on_done = {});
 
 }  // namespace beamguide::sim

@@ -1,126 +1,124 @@
-// The paper's four experiments, image in the loop, asserted against the
-// paper's numbers (and, where beamguide does not reach the target,
-// against what it measures, stated beside the target).
+// The paper's experiments, image in the loop, held to the bounds of the
+// paper's table (sim/loop/paper_table.h): one test per experiment runs the
+// runs it reads and checks every bounded measure, so a run key or a bound is
+// written only in the table. What the runs measure today:
+// `beamguide paper --out DIR` (DIR/report.md, DIR/summary.json).
+//
+// The hand-written tests below check mechanisms beside the table; each prints
+// what it measured as "[ measured ]" lines:
+//   build/release/tests/sim/loop/sim_loop_test --gtest_filter='PaperMechanisms.*'
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <regex>
+#include <set>
 #include <string>
+#include <thread>
 
-#include "beamguide/control/kinematics.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/sim/loop/closed_loop.h"
 #include "beamguide/sim/loop/paper.h"
+#include "beamguide/sim/loop/paper_facts.h"
 #include "beamguide/sim/loop/run_metrics.h"
 #include "beamguide/sim/loop/scenario.h"
 
 namespace beamguide::sim {
 namespace {
 
-RunMetrics RunPaperScenario(const std::string& name) {
-  const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/" + name + ".yaml");
-  return ComputeMetrics(s, RunScenario(s));
+const std::string kScenarios = BEAMGUIDE_SCENARIOS;
+
+Scenario Load(PaperRunId id, const std::vector<std::string>& overrides = {}) {
+  return LoadScenario(kScenarios + "/" + PaperScenarioFile(id), overrides);
 }
 
-// Section 4.1: joint control rings for about the paper's 1.2 s (measured
-// 1.14 s); endpoint control settles faster by more than the paper's ratio
-// 1.2 / 0.75 = 1.6 (measured 0.38 s, ratio 3.0) and ends without the
-// backlash's steady error (measured 0.0000 mm against 0.024 mm).
-TEST(PaperExperiments, ImpulseEndpointSettlesFasterThanJointControl) {
-  const RunMetrics joint = RunPaperScenario("impulse_joint");
-  const RunMetrics endpoint = RunPaperScenario("impulse_endpoint");
-  EXPECT_GT(joint.settle_time_s, 1.0);
-  EXPECT_LT(joint.settle_time_s, 1.4);
-  ASSERT_TRUE(std::isfinite(endpoint.settle_time_s));
-  EXPECT_GE(joint.settle_time_s / endpoint.settle_time_s, 1.6);
-  EXPECT_LT(endpoint.steady_error_mm, 0.02);
-  // and no limit cycle hides behind that mean (a dither smaller than the
-  // backlash left a 2.7 Hz cycle of 0.03 mm RMS; measured 0.0001 mm)
-  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);
-  EXPECT_GT(joint.max_error_mm, 0.2);  // the impulse really moved the tip
+void PrintMeasured(const std::string& what, double value, const std::string& unit = "") {
+  std::printf("[ measured ] %s: %.4g%s\n", what.c_str(), value, unit.empty() ? "" : (" " + unit).c_str());
+}
+
+class PaperExperiment : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(PaperExperiment, MeetsTheBoundsOfThePaperTable) {
+  const auto& experiment = PaperTable()[GetParam()];
+  std::vector<PaperRun> runs = PaperRuns(kScenarios, RunsOf(experiment));
+  RunPaper(runs, "", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  int checked = 0;
+  for (const auto& row : experiment.rows) {
+    for (const auto& m : row.measures) {
+      if (!m.bound.bounded()) continue;
+      const double v = m.value(runs);
+      EXPECT_TRUE(m.bound.Holds(v)) << m.name << " = " << v << ", expected " << m.bound.ToString() << " ("
+                                    << m.bound.why << ")";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 0) << experiment.key << " asserts nothing";
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, PaperExperiment, ::testing::Range<std::size_t>(0, PaperTable().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& info) { return PaperTable()[info.param].key; });
+
+// The table itself: every cell has one {} per measure, every {fact} exists in
+// the loaded scenarios, every summary key is used once, every run is read.
+TEST(PaperTable, IsConsistent) {
+  const std::vector<PaperRun> loaded = PaperRuns(kScenarios);
+  const PaperFacts facts = CollectPaperFacts(loaded);
+  std::set<std::string> keys;
+  std::set<PaperRunId> read;
+  const std::regex placeholder("\\{\\}");
+  for (const auto& e : PaperTable()) {
+    EXPECT_NO_THROW(FillFacts(e.title, facts)) << e.title;
+    for (const auto& row : e.rows) {
+      EXPECT_NO_THROW(FillFacts(row.quantity, facts)) << row.quantity;
+      if (!row.quantity.empty()) {
+        const auto holes = std::distance(std::sregex_iterator(row.cell.begin(), row.cell.end(), placeholder),
+                                         std::sregex_iterator());
+        EXPECT_EQ(static_cast<std::size_t>(holes), row.measures.size()) << row.quantity;
+      }
+      for (const auto& m : row.measures) {
+        ASSERT_TRUE(m.value) << m.name;
+        read.insert(m.runs.begin(), m.runs.end());
+        if (!m.summary_key.empty()) {
+          EXPECT_TRUE(keys.insert(e.key + "/" + m.summary_key).second) << m.summary_key;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(read.size(), AllPaperRuns().size());
+  EXPECT_THROW(FillFacts("{no_such_fact}", facts), std::logic_error);
 }
 
 // Before the impulse nothing moves: the stiction dither is ramped in, so its
-// start does not kick the motor (switched on at full amplitude it dipped the
-// tip by 0.13 mm; measured 0.0003 mm).
-TEST(PaperExperiments, TheDitherStartsWithoutAKick) {
-  const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/impulse_endpoint.yaml", {"duration_s=0.48"});
-  double worst_mm = 0.0;
-  for (const auto& row : RunScenario(s).samples) worst_mm = std::max(worst_mm, std::fabs(row.true_y_m) * 1e3);
-  EXPECT_LT(worst_mm, 0.01);
+// start does not kick the motor; switched on at full amplitude it does (a sine
+// started at full amplitude has a mean over its first half period).
+TEST(PaperMechanisms, TheDitherStartsWithoutAKick) {
+  auto worst_mm = [](const Scenario& s) {
+    double worst = 0.0;
+    for (const auto& row : RunScenario(s).samples) worst = std::max(worst, std::fabs(row.true_y_m) * 1e3);
+    return worst;
+  };
+  const double ramped = worst_mm(Load(PaperRunId::kImpulseEndpoint, {"duration_s=0.48"}));
+  const double kicked =
+      worst_mm(Load(PaperRunId::kImpulseEndpoint, {"duration_s=0.48", "controller.follower.dither_ramp_s=0"}));
+  PrintMeasured("before the impulse, dither ramped in", ramped, "mm");
+  PrintMeasured("before the impulse, dither switched on", kicked, "mm");
+  EXPECT_LT(ramped, 0.01);
+  EXPECT_GT(kicked, 0.05);
 }
 
-// Section 4.2: 5 N along the flexible axis. Joint control: 0.6 +- 0.1 mm
-// (measured 0.68: link 0.60, half the backlash 0.04, gear 0.03). Endpoint
-// control pulls the tip back under 0.05 mm (measured 0.0000 mm at 2.5-3 s).
-TEST(PaperExperiments, ConstantLoadIsCancelledByEndpointControl) {
-  const RunMetrics joint = RunPaperScenario("load_joint");
-  const RunMetrics endpoint = RunPaperScenario("load_endpoint");
-  EXPECT_NEAR(joint.steady_error_mm, 0.6, 0.1);
-  EXPECT_LT(endpoint.steady_error_mm, 0.05);
-  EXPECT_LT(endpoint.steady_vibration_mm, 0.01);  // measured 0.0004 mm
-}
-
-// Section 4.3: the beam accelerates to 0.1 m/s. The 1987 proportional law
-// along link 2: about 1 to 3 mm while accelerating (measured 1.17) and 0.3 to
-// 0.7 mm at constant speed (measured 0.66 lag, 0.68 RMS; paper: 2 and
-// 0.5 mm). The improved law (integral + announced velocity as feed-forward,
-// with the flexible-axis compensator designed on the measured response)
-// stays under the 0.05 mm at constant speed in both directions, lag
-// and RMS alike (measured RMS 0.006 along, 0.018 across; before the design
-// the 3.3 Hz ringing left 0.20 and 0.46 mm).
-TEST(PaperExperiments, TrackingTheMovingBeam) {
-  const RunMetrics paper = RunPaperScenario("tracking_paper_along");
-  EXPECT_GT(paper.peak_error_accel_mm, 1.0);
-  EXPECT_LT(paper.peak_error_accel_mm, 3.0);
-  EXPECT_GT(paper.lag_constant_mm, 0.3);
-  EXPECT_LT(paper.lag_constant_mm, 0.7);
-  EXPECT_EQ(paper.losses, 0);
-  for (const char* name : {"tracking_improved_along", "tracking_improved_across"}) {
-    const RunMetrics improved = RunPaperScenario(name);
-    EXPECT_LT(improved.lag_constant_mm, 0.05) << name;
-    EXPECT_LT(improved.rms_error_constant_mm, 0.05) << name;
-    EXPECT_EQ(improved.losses, 0) << name;
-  }
-}
-
-// Section 4.4: the beam is cut during a move; the arm carries on through
-// Eq. (2) with the coarse theta2 and estimated theta1, the beam is found at
-// the final location and endpoint control ends within 0.1 mm (measured 0.033).
-TEST(PaperExperiments, ReacquiresTheBeamAndEndsOnTarget) {
-  const RunMetrics m = RunPaperScenario("reacquisition");
-  EXPECT_EQ(m.losses, 1);
-  EXPECT_TRUE(m.reacquired);
-  EXPECT_NEAR(m.lost_at_s, 0.8, 0.01);      // the interruption starts at 0.8 s
-  EXPECT_GE(m.reacquired_at_s, 2.6);        // and ends at 2.6 s
-  EXPECT_LT(m.reacquired_at_s, 2.7);
-  EXPECT_LT(m.final_error_mm, 0.1);
-}
-
-// Section 2: links 1 mm long and joint 2's zero 0.5 deg off. Joint control
-// misses by what the geometry predicts (measured 5.63 mm against 5.63 mm);
-// endpoint control does not care: within 0.1 mm (measured 0.026 mm).
-TEST(PaperExperiments, ToleranceErrorsHurtJointControlOnly) {
-  const Scenario joint = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/tolerance_joint.yaml");
-  const double predicted_mm = PredictedToleranceMiss(joint) * 1e3;
-  const RunMetrics jm = ComputeMetrics(joint, RunScenario(joint));
-  EXPECT_NEAR(jm.final_error_mm, predicted_mm, 0.05 * predicted_mm);
-  EXPECT_LT(RunPaperScenario("tolerance_endpoint").final_error_mm, 0.1);
-}
-
-// While the beam is lost, Eq. (2) runs on the coarse 512-count theta2 (4.6 mm
-// at the tip a count). Read between the encoder's edges it arrives within
-// 0.5 mm of the announced target without chattering (measured 0-0.3 mm, no
-// speed reversal); read at the count centre with the same 0.2 mm tolerance it
-// chatters (hundreds of reversals) and stays millimetres away.
-TEST(PaperExperiments, CoarseEncoderFallbackArrivesWithoutChatter) {
+// While the beam is lost, Eq. (2) runs on the coarse theta2 (paper: 512
+// counts, 4.6 mm at the tip a count). Read between the encoder's edges it
+// arrives within 0.5 mm of the announced target without chattering; read at
+// the count centre with the same tolerance it chatters and stays millimetres away.
+TEST(PaperMechanisms, CoarseEncoderFallbackArrivesWithoutChatter) {
   struct Arrival {
     double worst_mm = 0.0;
     int reversals = 0;
   };
   auto run = [](bool interpolate) {
-    const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/reacquisition.yaml",
-                                    {std::string("controller.theta2_interpolation=") + (interpolate ? "true" : "false")});
+    const Scenario s = Load(PaperRunId::kReacquisition,
+                            {std::string("controller.theta2_interpolation=") + (interpolate ? "true" : "false")});
     const RunResult r = RunScenario(s);
     Arrival a;
     double previous = 0.0;
@@ -137,6 +135,10 @@ TEST(PaperExperiments, CoarseEncoderFallbackArrivesWithoutChatter) {
   };
   const Arrival fine = run(true);
   const Arrival coarse = run(false);
+  PrintMeasured("between the edges: worst distance to the target", fine.worst_mm, "mm");
+  PrintMeasured("between the edges: speed reversals", fine.reversals);
+  PrintMeasured("count centre: worst distance to the target", coarse.worst_mm, "mm");
+  PrintMeasured("count centre: speed reversals", coarse.reversals);
   EXPECT_LT(fine.worst_mm, 0.5);
   EXPECT_LT(fine.reversals, 3);
   EXPECT_GT(coarse.reversals, 50);
@@ -144,14 +146,14 @@ TEST(PaperExperiments, CoarseEncoderFallbackArrivesWithoutChatter) {
 }
 
 // The smooth move of the tolerance run (0.5 m/s^2 ramps): the model-inverse
-// feed-forward of the flexible axis halves the transient (measured 0.64 mm
-// against 1.6 mm without it).
-TEST(PaperExperiments, ModelInverseFeedForwardHalvesTheRampTransients) {
-  const std::string file = std::string(BEAMGUIDE_SCENARIOS) + "/tolerance_endpoint.yaml";
-  const Scenario with = LoadScenario(file);
-  const Scenario without = LoadScenario(file, {"controller.follower.feedforward_inverse_mode_hz=0"});
+// feed-forward of the flexible axis halves the transient.
+TEST(PaperMechanisms, ModelInverseFeedForwardHalvesTheRampTransients) {
+  const Scenario with = Load(PaperRunId::kToleranceEndpoint);
+  const Scenario without = Load(PaperRunId::kToleranceEndpoint, {"controller.follower.feedforward_inverse_mode_hz=0"});
   const double with_mm = ComputeMetrics(with, RunScenario(with)).max_error_mm;
   const double without_mm = ComputeMetrics(without, RunScenario(without)).max_error_mm;
+  PrintMeasured("max error with the model-inverse feed-forward", with_mm, "mm");
+  PrintMeasured("max error without it", without_mm, "mm");
   EXPECT_LT(with_mm, 0.8);
   EXPECT_GT(without_mm, 1.2);
 }
