@@ -24,13 +24,13 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/plots.h"
 #include "apps/detector_names.h"
 #include "apps/option_checks.h"
 #include "apps/yaml_option.h"
 #include "apps/threads_option.h"
 #include "apps/sweep.h"
 #include "beamguide/common/atomic_file.h"
-#include "beamguide/common/share_dir.h"
 #include "beamguide/common/shell_quote.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/plots.h"
 #include "apps/option_checks.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/sim/loop/identify.h"
@@ -36,7 +37,7 @@ int Identify(IdentifyOptions o) {
                o.axis.c_str());
   const sim::FrequencyResponse r = sim::MeasureFrequencyResponse(scenario, o.p);
   sim::WriteFrequencyResponse(o.out, scenario, r);
-  if (!o.no_plots) sim::RunPlotScript("plot_frf.py", o.out);
+  if (!o.no_plots) PlotFolder("plot_frf.py", o.out);
   const sim::LoopMargins& m = r.margins;
   std::printf("%s, tool axis %s (amplitude %.4g m/s, bias %.4g m/s, delay %.2f ms)\n", scenario.name.c_str(),
               o.axis.c_str(), o.p.amplitude_m_s, o.p.bias_speed_m_s, 1e3 * r.delay_s);

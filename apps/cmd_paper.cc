@@ -12,12 +12,11 @@
 #include <thread>
 
 #include "apps/command.h"
+#include "apps/plots.h"
 #include "apps/threads_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/share_dir.h"
-#include "beamguide/common/shell_quote.h"
 #include "beamguide/sim/loop/paper.h"
-#include "beamguide/sim/loop/run_folder.h"
 
 namespace beamguide::apps {
 namespace {
@@ -37,7 +36,7 @@ int RunPaperCommand(const PaperOptions& o) {
   if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
   const auto t0 = std::chrono::steady_clock::now();
   sim::PaperRunDone plot_run;
-  if (!o.no_plots) plot_run = [](const sim::PaperRun&, const std::string& folder) { sim::PlotRunFolder(folder); };
+  if (!o.no_plots) plot_run = [](const sim::PaperRun&, const std::string& folder) { PlotRunFolder(folder); };
   sim::RunPaper(runs, o.out, threads, plot_run);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // real-time factor of one image-in-loop run on one core: simulated / wall, summed
@@ -50,7 +49,7 @@ int RunPaperCommand(const PaperOptions& o) {
   WriteFileAtomic(o.out + "/summary.json", sim::PaperSummaryJson(runs, rtf));
   WriteFileAtomic(o.out + "/report.md", sim::PaperReportMarkdown(runs, rtf, wall));
   if (!o.no_plots) {
-    if (!RunShareScript("plot_paper.py", ShellQuote(o.out))) {
+    if (!PlotFolder("plot_paper.py", o.out)) {
       std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
     }
   }

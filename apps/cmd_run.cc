@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/plots.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
@@ -96,7 +97,7 @@ int Run(const RunOptions& o) {
                              o.record.c_str());
   const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
   sim::WriteRunFolder(o.out, scenario, result, m);
-  if (!o.no_plots) sim::PlotRunFolder(o.out);
+  if (!o.no_plots) PlotRunFolder(o.out);
   std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller_mode.c_str(),
               scenario.sensor_type.c_str(), scenario.detector_name.c_str());
   PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");

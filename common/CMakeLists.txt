@@ -12,5 +12,3 @@ add_custom_target(beamguide_revision
   COMMENT "beamguide: git revision")
 add_dependencies(beamguide_common beamguide_revision)
 target_include_directories(beamguide_common PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-# the interpreter that draws the plots (Debian's python3 with matplotlib)
-target_compile_definitions(beamguide_common PRIVATE BEAMGUIDE_PYTHON="${BEAMGUIDE_PYTHON}")

@@ -15,13 +15,4 @@ std::string ShareDir();
 // ShareDir() + "/" + relative.
 std::string SharePath(const std::string& relative);
 
-// The Python interpreter that draws figures: BEAMGUIDE_PYTHON in the
-// environment, else the one found at configure time (empty if none).
-std::string PythonInterpreter();
-
-// Runs share/beamguide/scripts/<script> with the given (shell-quoted) arguments
-// through PythonInterpreter(). Returns false, with a one-line warning on stderr,
-// when the interpreter or the script is missing or the script fails.
-bool RunShareScript(const std::string& script, const std::string& quoted_args);
-
 }  // namespace beamguide

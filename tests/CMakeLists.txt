@@ -29,3 +29,4 @@ add_test(NAME install.consumer
                  ${BEAMGUIDE_PYTHON})
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
 add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering.libraries_do_not_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/libraries_do_not_plot_test.sh ${PROJECT_SOURCE_DIR})

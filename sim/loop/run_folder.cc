@@ -12,8 +12,6 @@
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/csv_cell.h"
 #include "beamguide/common/revision.h"
-#include "beamguide/common/share_dir.h"
-#include "beamguide/common/shell_quote.h"
 #include "beamguide/common/errors.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/vision/spot_measurement.h"
@@ -105,12 +103,6 @@ void WriteRunFolder(const std::string& dir, const Scenario& s, const RunResult& 
   WriteFileAtomic(dir + "/events.csv", EventsCsv(r));
   // metrics last: its presence says the folder is complete
   WriteFileAtomic(dir + "/metrics.json", MetricsJson(s, r, m));
-}
-
-bool PlotRunFolder(const std::string& dir) { return RunPlotScript("plot_run.py", dir); }
-
-bool RunPlotScript(const std::string& script_name, const std::string& dir) {
-  return RunShareScript(script_name, ShellQuote(dir));
 }
 
 }  // namespace beamguide::sim
