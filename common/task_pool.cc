@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -14,16 +15,20 @@ namespace beamguide {
 void RunTasks(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
   if (count == 0) return;
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> stopping{false};
   std::mutex mutex;
   std::exception_ptr first_error;
+  // every index handed out runs to its end, so none is lost when a worker stops
   auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < count;) {
+    while (!stopping) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= count) return;
       try {
         task(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (!first_error) first_error = std::current_exception();
-        next = count;  // hand out no further task
+        stopping = true;  // hand out no further task
       }
     }
   };
@@ -31,7 +36,13 @@ void RunTasks(std::size_t count, int threads, const std::function<void(std::size
   const std::size_t most = std::min<std::size_t>(count, static_cast<std::size_t>(MaxWorkerThreads()));
   const std::size_t total = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), 1, most);
   std::vector<std::thread> helpers;
-  StartThreads(helpers, total - 1, work, [&] { next = count; });
+  try {
+    StartThreads(helpers, total - 1, work, [&] { stopping = true; });
+  } catch (const std::system_error&) {
+    // a helper that cannot start means fewer threads, not a failure: the
+    // started ones were stopped and joined, and this thread does the rest
+    if (!first_error) stopping = false;
+  }
   work();
   for (auto& t : helpers) t.join();
   if (first_error) std::rethrow_exception(first_error);

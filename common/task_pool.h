@@ -17,9 +17,9 @@ namespace beamguide {
 // Runs task(i) for every i in [0, count) on min(threads, count,
 // MaxWorkerThreads()) threads (threads < 1 counts as 1). After a task throws no
 // new task starts; the first exception is rethrown once every thread has
-// joined. A thread that cannot start stops the others and its
-// std::system_error is rethrown after they joined (StartThreads): never
-// std::terminate.
+// joined. When a thread cannot start (the system is out of threads or stack
+// space), StartThreads stops and joins the started ones and the calling
+// thread runs the remaining tasks alone: slower, never std::terminate.
 void RunTasks(std::size_t count, int threads, const std::function<void(std::size_t)>& task);
 
 }  // namespace beamguide

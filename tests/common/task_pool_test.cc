@@ -4,8 +4,14 @@
 #include "beamguide/common/task_pool.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <set>
 #include <chrono>
 #include <numeric>
 #include <stdexcept>
@@ -94,6 +100,45 @@ TEST(RunTasks, ErrorComesOutAfterEveryThreadJoined) {
   const int done = finished.load();
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_EQ(finished.load(), done);
+}
+
+// In a child process whose address space has no room for another thread
+// stack: exits 0 if every task still ran, all of them on the calling thread.
+[[noreturn]] void RunTasksWithoutRoomForThreads() {
+  std::size_t pages = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%zu", &pages) != 1) pages = 0;
+    std::fclose(f);
+  }
+  if (pages == 0) std::_Exit(2);
+  // what the process maps now plus 1 MiB: less than one 8 MiB thread stack
+  const rlim_t bytes = static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (1u << 20);
+  const rlimit limit{bytes, bytes};
+  if (::setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(2);
+  std::atomic<int> ran{0};
+  std::mutex mutex;
+  std::set<std::thread::id> where;
+  try {
+    RunTasks(16, 8, [&](std::size_t) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      ++ran;
+      std::lock_guard<std::mutex> lock(mutex);
+      where.insert(std::this_thread::get_id());
+    });
+  } catch (...) {
+    std::_Exit(3);
+  }
+  if (ran != 16) std::_Exit(4);
+  std::_Exit(where.size() == 1 && *where.begin() == std::this_thread::get_id() ? 0 : 5);  // 5: the limit did not bite
+}
+
+TEST(RunTasksDeathTest, ThreadsThatCannotStartLeaveTheWorkToTheCallingThread) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers reserve the address space this test limits";
+#else
+  ::testing::FLAGS_gtest_death_test_style = "threadsafe";
+  EXPECT_EXIT(RunTasksWithoutRoomForThreads(), ::testing::ExitedWithCode(0), "");
+#endif
 }
 
 }  // namespace
