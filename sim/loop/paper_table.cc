@@ -105,10 +105,12 @@ PaperExperiment Tracking() {
   const PaperBound never_lost = AtMost(0, "the beam is never lost");
   auto improved_row = [&](const std::string& quantity, Id id) {
     return PaperRow{quantity, "-", "{} / {} / {} mm",
-                    {BEAMGUIDE_METRIC(id, peak_error_accel_mm), BEAMGUIDE_METRIC(id, lag_constant_mm).Digits(3).Bound(target),
+                    {BEAMGUIDE_METRIC(id, peak_error_accel_mm),
+                     BEAMGUIDE_METRIC(id, lag_constant_mm).Digits(3).Bound(target),
                      BEAMGUIDE_METRIC(id, rms_error_constant_mm).Digits(3).Bound(target)}};
   };
   const std::vector<Id> improved = {Id::kTrackingImprovedAlong, Id::kTrackingImprovedAcross};
+  // 0.1 m/s is the scenarios' program speed, written here until the program block is typed
   return {"tracking",
           "4.3 tracking 0.1 m/s (Fig. 10), 1987 law (proportional; across link 2 the designed compensator), along link 2",
           {
@@ -161,10 +163,11 @@ PaperExperiment Reacquisition() {
                     .Format(PaperFormat::kYesNo)
                     .Json("reacquired")
                     .Bound(AtLeast(1, "paper: the beam is found again")),
-                Derived("reacquisition lost_at_s", {re}, [re](const Runs& r) { return NanIfNegative(M(r, re).lost_at_s); })
+                Derived(PaperRunKey(re) + " lost_at_s", {re},
+                        [re](const Runs& r) { return NanIfNegative(M(r, re).lost_at_s); })
                     .Json("lost_at_s")
                     .Bound(Near(0.8, 0.01, "the scenario's interruption starts at 0.8 s")),
-                Derived("reacquisition reacquired_at_s", {re},
+                Derived(PaperRunKey(re) + " reacquired_at_s", {re},
                         [re](const Runs& r) { return NanIfNegative(M(r, re).reacquired_at_s); })
                     .Json("reacquired_at_s")
                     .Bound(Between(2.6, 2.7, "the interruption ends at 2.6 s; found within 0.1 s"))}},
@@ -177,7 +180,7 @@ PaperExperiment Reacquisition() {
 PaperExperiment Tolerance() {
   const Id joint = Id::kToleranceJoint;
   const PaperMeasure predicted_mm =
-      Derived("tolerance predicted joint miss", {joint},
+      Derived(PaperRunKey(joint) + " predicted miss", {joint},
               [joint](const Runs& r) { return PredictedToleranceMiss(FindPaperRun(r, joint).loaded) * 1e3; });
   return {"tolerance",
           "section 2: tolerances (links +{link_error_mm} mm, joint-2 zero +{joint2_zero_deg} deg)",
@@ -190,7 +193,7 @@ PaperExperiment Tolerance() {
                     .Json("endpoint_final_error_mm")
                     .Bound(AtMost(0.1, "paper: endpoint control does not see the errors"))}},
               {"", "", "",
-               {Derived("tolerance joint miss / predicted", {joint},
+               {Derived(PaperRunKey(joint) + " miss / predicted miss", {joint},
                         [joint, predicted_mm](const Runs& r) {
                           return M(r, joint).final_error_mm / predicted_mm.value(r);
                         })
