@@ -93,8 +93,10 @@ class FollowerLog {
     } else {
       p.Validate();
     }
-    follower_ = std::make_unique<control::EndpointFollower>(p);
-    encoder_ = std::make_unique<control::Encoder>(p.encoder2);
+    // the paper's arm as its controller knows it (links, 512-count encoder, 0.8 ms)
+    const control::NominalModel model;
+    follower_ = std::make_unique<control::EndpointFollower>(p, model);
+    encoder_ = std::make_unique<control::Encoder>(model.encoder2);
     const auto& cols = info.manifest.extra_columns;
     for (std::size_t i = 0; i < cols.size(); ++i) {
       if (cols[i] == "theta2_rad") theta2_column_ = static_cast<int>(i);
@@ -120,11 +122,12 @@ class FollowerLog {
     if (m.found()) in.offset_T_m = Eigen::Vector2d(m.x_m, m.y_m);  // D's axes are T's (X_TD = identity)
     in.encoder2_count = encoder_->Count(theta2);
     const control::EndpointFollower::Output out = follower_->Step(in);
+    const Eigen::Vector2d drive = out.qd_motion_rad_s + out.dither_rad_s;  // what the drives would get
     const std::string row = std::to_string(rec.frame.index) + "," + data::FormatDouble(rec.frame.time_s) + "," +
                             (in.offset_valid ? "1" : "0") + "," + data::FormatDouble(in.offset_T_m.x()) + "," +
                             data::FormatDouble(in.offset_T_m.y()) + "," + data::FormatDouble(theta2) + "," +
-                            std::to_string(in.encoder2_count) + "," + data::FormatDouble(out.qd_ref_rad_s.x()) +
-                            "," + data::FormatDouble(out.qd_ref_rad_s.y()) + "," +
+                            std::to_string(in.encoder2_count) + "," + data::FormatDouble(drive.x()) +
+                            "," + data::FormatDouble(drive.y()) + "," +
                             data::FormatDouble(out.v_T_m_s.x()) + "," + data::FormatDouble(out.v_T_m_s.y()) + "," +
                             (out.near_singular ? "1" : "0") + "," + (out.speed_limited ? "1" : "0") + "\n";
     std::fputs(row.c_str(), file_);

@@ -37,11 +37,10 @@ struct RunOptions {
 
 // A dataset writer for the run's camera frames, with the loop's state as extra columns.
 std::unique_ptr<data::DatasetWriter> MakeRecorder(const sim::Scenario& s, const RunOptions& o) {
-  if (s.sensor_type != "camera") {
-    throw ConfigError(s.source + ": --record needs sensor.type camera (got " + s.sensor_type + ")");
+  if (s.sensor.type != "camera") {
+    throw ConfigError(s.source + ": --record needs sensor.type camera (got " + s.sensor.type + ")");
   }
-  sim::CameraRenderer::Params cam;
-  LoadParams(s.sensor_params, s.source + ": sensor.camera", cam);
+  const sim::CameraRenderer::Params& cam = s.sensor.camera;
   const sim::CameraRenderer renderer(cam);
   data::DatasetManifest m;
   m.width_px = cam.camera.width_px;
@@ -68,7 +67,6 @@ void PrintMetric(const char* name, double value, const char* unit) {
 
 int Run(const RunOptions& o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
-  sim::CheckScenarioBlocks(scenario);
   PrepareOutputFolder(o.out, "run folder");  // before the simulation, not after
   // a progress line on a terminal; in a log only the start and the end
   const bool tty = isatty(fileno(stderr));
@@ -97,8 +95,8 @@ int Run(const RunOptions& o) {
   const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
   sim::WriteRunFolder(o.out, scenario, result, m);
   if (!o.no_plots) sim::PlotRunFolder(o.out);
-  std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller_mode.c_str(),
-              scenario.sensor_type.c_str(), scenario.detector_name.c_str());
+  std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller.mode.c_str(),
+              scenario.sensor.type.c_str(), scenario.detector_name().c_str());
   PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");
   PrintMetric("steady error, flexible axis", m.steady_error_mm, "mm");
   PrintMetric("steady vibration (RMS)", m.steady_vibration_mm, "mm");

@@ -16,7 +16,7 @@ void RunFollower(benchmark::State& state, bool use_lookup_table) {
   p.ki_x_per_s2 = 100.0;
   p.ki_y_per_s2 = 100.0;
   p.feedforward_gain = 1.0;
-  EndpointFollower follower(p);
+  EndpointFollower follower(p, beamguide::control::NominalModel{});
   EndpointFollower::Input in;
   in.encoder2_count = 128;
   std::int64_t k = 0;
@@ -25,7 +25,7 @@ void RunFollower(benchmark::State& state, bool use_lookup_table) {
     in.offset_T_m = {1e-4 * static_cast<double>(k & 7), -1e-4 * static_cast<double>(k & 3)};
     in.encoder2_count = 120 + (k & 15);
     const auto out = follower.Step(in);
-    benchmark::DoNotOptimize(out.qd_ref_rad_s);
+    benchmark::DoNotOptimize(out.qd_motion_rad_s);
     ++k;
   }
 }
@@ -36,7 +36,7 @@ BENCHMARK(BM_FollowerStepLookupTable);
 BENCHMARK(BM_FollowerStepStdSinCos);
 
 void BM_JointFeedbackMoveTo(benchmark::State& state) {
-  beamguide::control::JointFeedbackController ctl({});
+  beamguide::control::JointFeedbackController ctl({}, beamguide::control::NominalModel{});
   Eigen::Vector2d q(0.3, 1.5);
   for (auto _ : state) {
     const auto out = ctl.MoveTo({0.5, 0.5}, q);

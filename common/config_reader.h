@@ -10,7 +10,11 @@
 //
 // LoadParams() reads a YAML map into it (a key the struct does not list is a
 // ConfigError naming the key and the file), SaveParams() writes every field,
-// defaults included, for the resolved configuration of a run.
+// defaults included, for the resolved configuration of a run. Beside plain
+// fields, a visitor understands:
+//   v.List("segments", segments);                 // a YAML list of Params
+//   v.Block("camera", camera, type == "camera");  // a block that exists only when chosen
+//   v.Preset("preset", preset_name, make);        // a named starting point for the fields after it
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -40,6 +44,12 @@ class ParamsLoader {
  public:
   // `where` names the file and the key path of `node`, e.g. "scn.yaml: arm".
   ParamsLoader(const YAML::Node& node, std::string where);
+  // A loader for a whole file: its keys are named "file: key.sub".
+  static ParamsLoader ForFile(const YAML::Node& node, const std::string& file) {
+    ParamsLoader loader(node, file);
+    loader.file_root_ = true;
+    return loader;
+  }
 
   template <class T>
   void operator()(const char* key, T& field) {
@@ -48,28 +58,72 @@ class ParamsLoader {
     try {
       field = child.as<T>();
     } catch (const YAML::Exception&) {
-      throw ConfigError(where_ + "." + key + ": cannot read value '" + Describe(child) + "'");
+      throw ConfigError(Key(key) + ": cannot read value '" + Describe(child) + "'");
     }
+  }
+  void operator()(const char* key, YAML::Node& field) {
+    const YAML::Node child = Find(key);
+    if (child) field = YAML::Clone(child);
   }
   void Angle(const char* key_deg, double& field_rad);
   template <class P>
   void Child(const char* key, P& params) {
     const YAML::Node child = Find(key);
     if (!child) return;
-    ParamsLoader sub(child, where_ + "." + key);
+    ParamsLoader sub(child, Key(key));
     params.VisitFields(sub);
     sub.Finish();
+  }
+  template <class P>
+  void List(const char* key, std::vector<P>& items) {
+    const YAML::Node child = Find(key);
+    if (!child) return;
+    if (!child.IsSequence()) throw ConfigError(Key(key) + ": expected a list");
+    items.clear();
+    for (std::size_t i = 0; i < child.size(); ++i) {
+      P item;
+      LoadItem(child[i], Key(key) + "[" + std::to_string(i) + "]", item);
+      items.push_back(std::move(item));
+    }
+  }
+  // A block that may be given only when `chosen` (e.g. the camera block of a
+  // camera sensor); `why` completes "given but ..." in the error.
+  template <class P>
+  void Block(const char* key, P& params, bool chosen, const std::string& why) {
+    if (!chosen && Find(key)) throw ConfigError(Key(key) + ": given but " + why);
+    if (chosen) Child(key, params);
+  }
+  // `make(name)` replaces the whole struct with the named preset before the
+  // keys visited after this one are read over it.
+  template <class Make>
+  void Preset(const char* key, std::string& name, Make&& make) {
+    (*this)(key, name);
+    make(name);
   }
   // Throws ConfigError for every key present in the node but never asked for.
   void Finish() const;
 
  private:
   YAML::Node Find(const char* key);
+  std::string Key(const char* key) const { return where_ + (file_root_ ? ": " : ".") + key; }
   static std::string Describe(const YAML::Node& node);
+  template <class P>
+  static void LoadItem(const YAML::Node& node, const std::string& where, P& item) {
+    if (!node.IsMap()) throw ConfigError(where + ": expected a map of keys");
+    ParamsLoader loader(node, where);
+    item.VisitFields(loader);
+    loader.Finish();
+    try {
+      item.Validate();
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + ": " + e.what());
+    }
+  }
 
   YAML::Node node_;
   std::string where_;
   std::set<std::string> known_;
+  bool file_root_ = false;
 };
 
 // A YAML scalar for a double with the fewest digits that read back exactly
@@ -91,17 +145,50 @@ class ParamsSaver {
     node_[key] = seq;
   }
   void Angle(const char* key_deg, double field_rad);
+  void operator()(const char* key, const YAML::Node& field) {
+    YAML::Node copy = YAML::Clone(field);
+    copy.SetStyle(YAML::EmitterStyle::Flow);  // as it reads back, so a re-save gives the same bytes
+    node_[key] = copy;
+  }
   template <class P>
   void Child(const char* key, const P& params) {
     ParamsSaver sub;
     const_cast<P&>(params).VisitFields(sub);
     node_[key] = sub.node();
   }
+  template <class P>
+  void List(const char* key, const std::vector<P>& items) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    for (const P& item : items) {
+      ParamsSaver sub;
+      const_cast<P&>(item).VisitFields(sub);
+      seq.push_back(sub.node());
+    }
+    node_[key] = seq;
+  }
+  template <class P>
+  void Block(const char* key, const P& params, bool chosen, const std::string& /*why*/) {
+    if (chosen) Child(key, params);
+  }
+  template <class Make>
+  void Preset(const char* key, const std::string& name, Make&& /*make*/) {
+    node_[key] = name;
+  }
   const YAML::Node& node() const { return node_; }
 
  private:
   YAML::Node node_{YAML::NodeType::Map};
 };
+
+// params.Validate(), its message prefixed by `where`.
+template <class P>
+void ValidateNamed(const std::string& where, const P& params) {
+  try {
+    params.Validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(where + ": " + e.what());  // name the file and the block
+  }
+}
 
 // Reads `node` into `params` (keys not given keep their defaults), then Validate()s.
 template <class P>
@@ -112,11 +199,17 @@ void LoadParams(const YAML::Node& node, const std::string& where, P& params) {
     params.VisitFields(loader);
     loader.Finish();
   }
-  try {
-    params.Validate();
-  } catch (const ConfigError& e) {
-    throw ConfigError(where + ": " + e.what());  // name the file and the block
-  }
+  ValidateNamed(where, params);
+}
+
+// Reads a whole file's tree into `params` (keys named "file: key"), then Validate()s.
+template <class P>
+void LoadParamsFromFile(const YAML::Node& root, const std::string& file, P& params) {
+  if (!root.IsMap()) throw ConfigError(file + ": expected a map of keys");
+  ParamsLoader loader = ParamsLoader::ForFile(root, file);
+  params.VisitFields(loader);
+  loader.Finish();
+  ValidateNamed(file, params);
 }
 
 template <class P>

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -24,23 +26,36 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number for a message: 6 significant digits, more only where they are
+// needed to read back exactly (1e-12, not std::to_string's 0.000000).
+inline std::string FormatValue(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buf[40];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+    if (std::strtod(buf, nullptr) == value) break;
+  }
+  return buf;
+}
+
 // Validation helpers for Params::Validate(): each throws ConfigError naming `key`.
 inline void RequireFinite(double value, const std::string& key) {
-  if (!std::isfinite(value)) throw ConfigError(key + " must be finite (got " + std::to_string(value) + ")");
+  if (!std::isfinite(value)) throw ConfigError(key + " must be finite (got " + FormatValue(value) + ")");
 }
 inline void RequirePositive(double value, const std::string& key) {
   RequireFinite(value, key);
-  if (!(value > 0.0)) throw ConfigError(key + " must be > 0 (got " + std::to_string(value) + ")");
+  if (!(value > 0.0)) throw ConfigError(key + " must be > 0 (got " + FormatValue(value) + ")");
 }
 inline void RequireNonNegative(double value, const std::string& key) {
   RequireFinite(value, key);
-  if (!(value >= 0.0)) throw ConfigError(key + " must be >= 0 (got " + std::to_string(value) + ")");
+  if (!(value >= 0.0)) throw ConfigError(key + " must be >= 0 (got " + FormatValue(value) + ")");
 }
 inline void RequireInRange(double value, double lo, double hi, const std::string& key) {
   RequireFinite(value, key);
   if (!(value >= lo && value <= hi)) {
-    throw ConfigError(key + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                      "] (got " + std::to_string(value) + ")");
+    throw ConfigError(key + " must be in [" + FormatValue(lo) + ", " + FormatValue(hi) +
+                      "] (got " + FormatValue(value) + ")");
   }
 }
 

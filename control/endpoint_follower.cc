@@ -6,32 +6,53 @@
 namespace beamguide::control {
 
 void EndpointFollower::Params::Validate() const {
-  geometry.Validate();
-  encoder2.Validate();
-  RequirePositive(period_s, "follower.period_s");
   RequireNonNegative(kp_x_per_s, "follower.kp_x_per_s");
   RequireNonNegative(kp_y_per_s, "follower.kp_y_per_s");
   RequireNonNegative(ki_x_per_s2, "follower.ki_x_per_s2");
   RequireNonNegative(ki_y_per_s2, "follower.ki_y_per_s2");
   RequireInRange(feedforward_gain, 0.0, 2.0, "follower.feedforward_gain");
   RequirePositive(max_integral_m_s, "follower.max_integral_m_s");
-  RequireInRange(feedforward_inverse_mode_hz, 0.0, 0.2 / period_s, "follower.feedforward_inverse_mode_hz");
+  RequireNonNegative(feedforward_inverse_mode_hz, "follower.feedforward_inverse_mode_hz");
   RequireInRange(feedforward_inverse_damping, 0.0, 2.0, "follower.feedforward_inverse_damping");
-  RequireInRange(feedforward_inverse_rolloff_hz, 1e-3, 0.45 / period_s, "follower.feedforward_inverse_rolloff_hz");
+  RequirePositive(feedforward_inverse_rolloff_hz, "follower.feedforward_inverse_rolloff_hz");
   RequireNonNegative(damping_gain_x_per_s, "follower.damping_gain_x_per_s");
   RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
-  RequireInRange(mode_hz, 1e-3, 0.45 / period_s, "follower.mode_hz");
+  RequirePositive(mode_hz, "follower.mode_hz");
   RequirePositive(bandpass_q, "follower.bandpass_q");
   RequireNonNegative(dither1_rad_s, "follower.dither1_rad_s");
   RequireNonNegative(dither2_rad_s, "follower.dither2_rad_s");
-  RequireInRange(dither_hz, 1e-3, 0.5 / period_s, "follower.dither_hz");
+  RequirePositive(dither_hz, "follower.dither_hz");
   RequireNonNegative(dither_ramp_s, "follower.dither_ramp_s");
   limits.Validate();
   singularity.Validate();
 }
 
-EndpointFollower::EndpointFollower(const Params& params)
-    : params_(params), encoder2_((params.Validate(), params.encoder2)), table_(params.encoder2.counts_per_rev) {
+namespace {
+
+// `hz` must stay below `fraction` of the control rate 1 / period_s.
+void RequireBelowRate(double hz, double fraction, double period_s, const char* key) {
+  const double limit_hz = fraction / period_s;
+  if (!(hz <= limit_hz)) {
+    throw ConfigError(std::string(key) + " (" + FormatValue(hz) + " Hz) must be at most " + FormatValue(fraction) +
+                      " / control_period_s = " + FormatValue(limit_hz) + " Hz (control_period_s " +
+                      FormatValue(period_s) + " s)");
+  }
+}
+
+}  // namespace
+
+void EndpointFollower::Params::ValidateFor(double period_s) const {
+  RequireBelowRate(feedforward_inverse_mode_hz, 0.2, period_s, "follower.feedforward_inverse_mode_hz");
+  RequireBelowRate(feedforward_inverse_rolloff_hz, 0.45, period_s, "follower.feedforward_inverse_rolloff_hz");
+  RequireBelowRate(mode_hz, 0.45, period_s, "follower.mode_hz");
+  RequireBelowRate(dither_hz, 0.5, period_s, "follower.dither_hz");
+}
+
+EndpointFollower::EndpointFollower(const Params& params, const NominalModel& model)
+    : params_((params.Validate(), model.Validate(), params.ValidateFor(model.period_s), params)),
+      model_(model),
+      encoder2_(model.encoder2),
+      table_(model.encoder2.counts_per_rev) {
   Reset();
 }
 
@@ -40,7 +61,7 @@ void EndpointFollower::Reset() {
   previous_qd_.setZero();
   deflection_.setZero();
   tick_ = 0;
-  bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, params_.period_s);
+  bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, model_.period_s);
   bandpass_y_ = bandpass_x_;
   feedforward_inverse_y_ = Biquad();
   if (params_.feedforward_inverse_mode_hz > 0.0) {
@@ -48,7 +69,7 @@ void EndpointFollower::Reset() {
     const double wf = 2.0 * M_PI * params_.feedforward_inverse_rolloff_hz;
     feedforward_inverse_y_ = Biquad::Bilinear(1.0, 2.0 * params_.feedforward_inverse_damping * w, w * w,
                                               w * w / (wf * wf), 2.0 * w * w / wf, w * w,
-                                              params_.feedforward_inverse_mode_hz, params_.period_s);
+                                              params_.feedforward_inverse_mode_hz, model_.period_s);
   }
 }
 
@@ -90,26 +111,25 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   Eigen::Vector2d qd;
   const double lambda2 = DampingSquared(p.singularity, s2);
   if (lambda2 == 0.0) {
-    qd = Eq1ToolRateToJointRate(p.geometry, s2, c2, out.v_T_m_s);
+    qd = Eq1ToolRateToJointRate(model_.geometry, s2, c2, out.v_T_m_s);
   } else {
-    qd = DampedLeastSquares(JacobianTool(p.geometry, s2, c2), lambda2, out.v_T_m_s);
+    qd = DampedLeastSquares(JacobianTool(model_.geometry, s2, c2), lambda2, out.v_T_m_s);
     out.near_singular = true;
   }
 
-  const LimitResult limited = ApplyJointLimits(p.limits, qd, previous_qd_, p.period_s);
-  out.qd_ref_rad_s = limited.qd_rad_s;
+  const LimitResult limited = ApplyJointLimits(p.limits, qd, previous_qd_, model_.period_s);
+  out.qd_motion_rad_s = limited.qd_rad_s;
   out.speed_limited = limited.speed_limited;
   out.accel_limited = limited.accel_limited;
-  previous_qd_ = out.qd_ref_rad_s;
-  // dither after the limits: it is not part of the motion the limits protect
-  const double elapsed_s = p.period_s * static_cast<double>(tick_++);
+  previous_qd_ = out.qd_motion_rad_s;
+  // the dither is not part of the motion the limits protect: the drive adds it
+  const double elapsed_s = model_.period_s * static_cast<double>(tick_++);
   const double ramp = p.dither_ramp_s > 0.0 ? std::min(1.0, elapsed_s / p.dither_ramp_s) : 1.0;
   out.dither_rad_s = ramp * std::sin(2.0 * M_PI * p.dither_hz * elapsed_s) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
-  out.qd_ref_rad_s += out.dither_rad_s;
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
-    integral_m_ += e * p.period_s;
+    integral_m_ += e * model_.period_s;
     for (int i = 0; i < 2; ++i) {
       if (ki[i] > 0.0) {
         const double bound = p.max_integral_m_s / ki[i];
@@ -122,13 +142,14 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   return out;
 }
 
-std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, int axis, double frequency_hz) {
+std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, double period_s, int axis,
+                                              double frequency_hz) {
   const double kp = axis == 0 ? p.kp_x_per_s : p.kp_y_per_s;
   const double ki = axis == 0 ? p.ki_x_per_s2 : p.ki_y_per_s2;
   const double g = axis == 0 ? p.damping_gain_x_per_s : p.damping_gain_y_per_s;
-  const std::complex<double> z1 = std::polar(1.0, -2.0 * M_PI * frequency_hz * p.period_s);  // z^-1
-  const std::complex<double> bandpass = Biquad::BandPass(p.mode_hz, p.bandpass_q, p.period_s).Response(frequency_hz, p.period_s);
-  return kp + ki * p.period_s * z1 / (1.0 - z1) - g * bandpass;
+  const std::complex<double> z1 = std::polar(1.0, -2.0 * M_PI * frequency_hz * period_s);  // z^-1
+  const std::complex<double> bandpass = Biquad::BandPass(p.mode_hz, p.bandpass_q, period_s).Response(frequency_hz, period_s);
+  return kp + ki * period_s * z1 / (1.0 - z1) - g * bandpass;
 }
 
 }  // namespace beamguide::control

@@ -52,6 +52,7 @@
 #include "beamguide/control/encoder.h"
 #include "beamguide/control/joint_limits.h"
 #include "beamguide/control/kinematics.h"
+#include "beamguide/control/nominal_model.h"
 #include "beamguide/control/trig_table.h"
 
 namespace beamguide::control {
@@ -59,10 +60,7 @@ namespace beamguide::control {
 class EndpointFollower {
  public:
   struct Params {
-    TwoLinkGeometry geometry;        // the controller's nominal model
-    Encoder::Params encoder2;        // joint-2 encoder (512 counts in the paper)
     bool use_lookup_table = true;    // false: std::sin / std::cos of the count angle
-    double period_s = 0.0008;        // control cycle (the paper's 0.8 ms)
     double kp_x_per_s = 30.0;        // proportional gain along link 2 (stiff axis)
     double kp_y_per_s = 30.0;        // proportional gain across link 2 (flexible axis)
     double ki_x_per_s2 = 0.0;        // integral gains
@@ -90,10 +88,7 @@ class EndpointFollower {
 
     template <class V>
     void VisitFields(V& v) {
-      v.Child("geometry", geometry);
-      v.Child("encoder2", encoder2);
       v("use_lookup_table", use_lookup_table);
-      v("period_s", period_s);
       v("kp_x_per_s", kp_x_per_s);
       v("kp_y_per_s", kp_y_per_s);
       v("ki_x_per_s2", ki_x_per_s2);
@@ -115,6 +110,8 @@ class EndpointFollower {
       v.Child("singularity", singularity);
     }
     void Validate() const;
+    // The frequencies the control cycle can represent (below its Nyquist rate).
+    void ValidateFor(double period_s) const;
   };
 
   struct Input {
@@ -125,16 +122,18 @@ class EndpointFollower {
   };
 
   struct Output {
-    Eigen::Vector2d qd_ref_rad_s = Eigen::Vector2d::Zero();
+    Eigen::Vector2d qd_motion_rad_s = Eigen::Vector2d::Zero();  // Eq. (1) after the limits
     Eigen::Vector2d v_T_m_s = Eigen::Vector2d::Zero();  // commanded tool velocity before limits
     Eigen::Vector2d deflection_T_m = Eigen::Vector2d::Zero();  // d_hat (filtered)
-    Eigen::Vector2d dither_rad_s = Eigen::Vector2d::Zero();    // the dither inside qd_ref_rad_s
+    Eigen::Vector2d dither_rad_s = Eigen::Vector2d::Zero();    // to add to the motion at the drive
     bool near_singular = false;
     bool speed_limited = false;
     bool accel_limited = false;
   };
 
-  explicit EndpointFollower(const Params& params);
+  // The nominal model gives the link lengths of Eq. (1), the joint-2 encoder
+  // and the control period.
+  EndpointFollower(const Params& params, const NominalModel& model);
 
   Output Step(const Input& input);
   void Reset();
@@ -145,6 +144,7 @@ class EndpointFollower {
 
  private:
   Params params_;
+  NominalModel model_;
   Encoder encoder2_;
   TrigTable table_;
   Eigen::Vector2d integral_m_ = Eigen::Vector2d::Zero();  // integral of e, m*s
@@ -160,6 +160,7 @@ class EndpointFollower {
 // e_i to the commanded tool velocity v_i at frequency f, as the digital law
 // computes it: kp + ki T z^-1 / (1 - z^-1) - g BP(z). No limits, no
 // feed-forward. For loop design on a measured plant (sim/loop/identify.h).
-std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, int axis, double frequency_hz);
+std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, double period_s, int axis,
+                                              double frequency_hz);
 
 }  // namespace beamguide::control

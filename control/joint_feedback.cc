@@ -6,8 +6,6 @@
 namespace beamguide::control {
 
 void JointFeedbackController::Params::Validate() const {
-  geometry.Validate();
-  RequirePositive(period_s, "joint_control.period_s");
   RequirePositive(kp_world_per_s, "joint_control.kp_world_per_s");
   RequirePositive(max_tool_speed_m_s, "joint_control.max_tool_speed_m_s");
   RequirePositive(max_tool_accel_m_s2, "joint_control.max_tool_accel_m_s2");
@@ -17,12 +15,14 @@ void JointFeedbackController::Params::Validate() const {
   singularity.Validate();
 }
 
-JointFeedbackController::JointFeedbackController(const Params& params) : params_(params) {
+JointFeedbackController::JointFeedbackController(const Params& params, const NominalModel& model)
+    : params_(params), model_(model) {
   params_.Validate();
+  model_.Validate();
 }
 
 JointFeedbackController::Output JointFeedbackController::Limit(Output out, const Eigen::Vector2d& qd) {
-  const LimitResult limited = ApplyJointLimits(params_.limits, qd, previous_qd_, params_.period_s);
+  const LimitResult limited = ApplyJointLimits(params_.limits, qd, previous_qd_, model_.period_s);
   out.qd_ref_rad_s = limited.qd_rad_s;
   out.speed_limited = limited.speed_limited || limited.accel_limited;
   previous_qd_ = out.qd_ref_rad_s;
@@ -33,7 +33,7 @@ JointFeedbackController::Output JointFeedbackController::MoveTo(const Eigen::Vec
                                                                 const Eigen::Vector2d& q_meas) {
   const Params& p = params_;
   Output out;
-  const Eigen::Vector2d error = target_W - ForwardKinematics(p.geometry, q_meas);
+  const Eigen::Vector2d error = target_W - ForwardKinematics(model_.geometry, q_meas);
   out.distance_m = error.norm();
   // speed: proportional near the target, capped by the cruise speed and by
   // the speed from which the arm can still stop in the remaining distance
@@ -50,7 +50,7 @@ JointFeedbackController::Output JointFeedbackController::Track(const Eigen::Vect
                                                                const Eigen::Vector2d& q_meas) {
   const Params& p = params_;
   Output out;
-  const Eigen::Vector2d error = p_ref_W - ForwardKinematics(p.geometry, q_meas);
+  const Eigen::Vector2d error = p_ref_W - ForwardKinematics(model_.geometry, q_meas);
   out.distance_m = error.norm();
   Eigen::Vector2d correction = p.kp_world_per_s * error;
   if (correction.norm() > p.max_tool_speed_m_s) correction *= p.max_tool_speed_m_s / correction.norm();
@@ -63,9 +63,9 @@ JointFeedbackController::Output JointFeedbackController::Resolve(Output out, con
   Eigen::Vector2d qd;
   const double lambda2 = DampingSquared(p.singularity, std::sin(q_meas[1]));
   if (lambda2 == 0.0) {
-    qd = Eq2WorldRateToJointRate(p.geometry, q_meas, out.v_W_m_s);  // Eq. (2)
+    qd = Eq2WorldRateToJointRate(model_.geometry, q_meas, out.v_W_m_s);  // Eq. (2)
   } else {
-    qd = DampedLeastSquares(JacobianWorld(p.geometry, q_meas), lambda2, out.v_W_m_s);
+    qd = DampedLeastSquares(JacobianWorld(model_.geometry, q_meas), lambda2, out.v_W_m_s);
     out.near_singular = true;
   }
   return Limit(out, qd);

@@ -15,14 +15,13 @@
 #include "beamguide/control/damped_inverse.h"
 #include "beamguide/control/joint_limits.h"
 #include "beamguide/control/kinematics.h"
+#include "beamguide/control/nominal_model.h"
 
 namespace beamguide::control {
 
 class JointFeedbackController {
  public:
   struct Params {
-    TwoLinkGeometry geometry;
-    double period_s = 0.0008;
     double kp_world_per_s = 8.0;        // position gain toward the target
     double max_tool_speed_m_s = 0.15;   // cruise speed while moving autonomously
     double max_tool_accel_m_s2 = 1.0;   // deceleration used for the approach profile
@@ -35,8 +34,6 @@ class JointFeedbackController {
 
     template <class V>
     void VisitFields(V& v) {
-      v.Child("geometry", geometry);
-      v("period_s", period_s);
       v("kp_world_per_s", kp_world_per_s);
       v("max_tool_speed_m_s", max_tool_speed_m_s);
       v("max_tool_accel_m_s2", max_tool_accel_m_s2);
@@ -56,7 +53,8 @@ class JointFeedbackController {
     bool speed_limited = false;
   };
 
-  explicit JointFeedbackController(const Params& params);
+  // The nominal model gives the link lengths of Eq. (2) and the control period.
+  JointFeedbackController(const Params& params, const NominalModel& model);
 
   Output MoveTo(const Eigen::Vector2d& target_W, const Eigen::Vector2d& q_meas);
   // Follows a moving set-point: v_W = v_ref + clamp(k_p (p_ref - FK(q))), then Eq. (2).
@@ -71,6 +69,7 @@ class JointFeedbackController {
   Output Resolve(Output out, const Eigen::Vector2d& q_meas);
 
   Params params_;
+  NominalModel model_;
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
 };
 

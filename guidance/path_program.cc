@@ -13,8 +13,8 @@ namespace beamguide::guidance {
 
 namespace {
 
-constexpr double kNotGiven = -1.0;
-const double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNotGiven = -1.0;  // builders: the program's limit, like 0
+
 
 // distance, speed and acceleration along the path at time tau into the motion
 struct PathState {
@@ -84,65 +84,6 @@ double MotionTime(const Segment& g) {
 }
 
 // one segment as written in the file; VisitFields lists only the keys its type allows
-struct SegmentSpec {
-  std::string type;
-  std::array<double, 2> to_m{kNaN, kNaN};
-  std::array<double, 2> center_m{kNaN, kNaN};
-  double sweep_rad = kNaN;
-  double direction_rad = kNaN;
-  double speed_m_per_s = kNotGiven;
-  double accel_m_per_s2 = kNotGiven;
-  double duration_s = kNotGiven;
-  double hold_s = 0.0;
-  bool beam_on = true;
-
-  template <class V>
-  void VisitFields(V& v) {
-    v("type", type);
-    v("beam_on", beam_on);
-    if (type == "move_to" || type == "line") v("to_m", to_m);
-    if (type == "move_to") v("hold_s", hold_s);
-    if (type == "arc") {
-      v("center_m", center_m);
-      v.Angle("sweep_deg", sweep_rad);
-    }
-    if (type == "velocity_step") v.Angle("direction_deg", direction_rad);
-    if (type != "dwell") {
-      v("speed_m_per_s", speed_m_per_s);
-      v("accel_m_per_s2", accel_m_per_s2);
-    }
-    if (type == "dwell" || type == "velocity_step") v("duration_s", duration_s);
-  }
-};
-
-struct ProgramSpec {
-  std::array<double, 2> start_m{kNaN, kNaN};
-  double max_speed_m_per_s = 0.0;
-  double max_accel_m_per_s2 = 0.0;
-  YAML::Node segments;
-  YAML::Node interruptions;
-
-  template <class V>
-  void VisitFields(V& v) {
-    v("start_m", start_m);
-    v("max_speed_m_per_s", max_speed_m_per_s);
-    v("max_accel_m_per_s2", max_accel_m_per_s2);
-    v("segments", segments);
-    v("interruptions", interruptions);
-  }
-};
-
-struct InterruptionSpec {
-  double start_s = kNaN;
-  double end_s = kNaN;
-  template <class V>
-  void VisitFields(V& v) {
-    v("start_s", start_s);
-    v("end_s", end_s);
-  }
-  void Validate() const {}
-};
-
 Eigen::Vector2d ToVec(const std::array<double, 2>& a, const std::string& key) {
   RequireFinite(a[0], key + "[0]");
   RequireFinite(a[1], key + "[1]");
@@ -391,72 +332,79 @@ BeamCommand PathProgram::Sample(double t_s) const {
   return c;
 }
 
-PathProgram PathProgram::FromYaml(const YAML::Node& node, const std::string& where) {
-  if (!node || !node.IsMap()) throw ConfigError(where + ": expected a map with start_m and segments");
-  ProgramSpec spec;
-  ParamsLoader loader(node, where);
-  spec.VisitFields(loader);
-  loader.Finish();
+bool SegmentParams::Known() const {
+  return type == "move_to" || type == "line" || type == "arc" || type == "dwell" || type == "velocity_step";
+}
+
+void SegmentParams::Validate() const {
+  if (!Known()) {
+    throw ConfigError("type: unknown segment type '" + type + "' (move_to, line, arc, dwell, velocity_step)");
+  }
+  auto need = [&](bool given, const char* key) {
+    if (!given) throw ConfigError(std::string(key) + " is required for type " + type);
+  };
+  if (type == "move_to" || type == "line") need(std::isfinite(to_m[0]) && std::isfinite(to_m[1]), "to_m");
+  if (type == "arc") {
+    need(std::isfinite(center_m[0]) && std::isfinite(center_m[1]), "center_m");
+    need(std::isfinite(sweep_rad), "sweep_deg");
+  }
+  if (type == "velocity_step") {
+    need(std::isfinite(direction_rad), "direction_deg");
+    need(speed_m_per_s > 0.0, "speed_m_per_s (> 0)");
+  }
+  if (type == "dwell" || type == "velocity_step") need(std::isfinite(duration_s), "duration_s");
+}
+
+void InterruptionParams::Validate() const {
+  if (!std::isfinite(start_s) || !std::isfinite(end_s)) throw ConfigError("start_s and end_s are required");
+}
+
+void PathProgram::Params::Validate() const {
+  if (!std::isfinite(start_m[0]) || !std::isfinite(start_m[1])) {
+    throw ConfigError("start_m is required ([x, y] in metres)");
+  }
+  RequireNonNegative(max_speed_m_per_s, "max_speed_m_per_s");
+  RequireNonNegative(max_accel_m_per_s2, "max_accel_m_per_s2");
+  if (segments.empty()) throw ConfigError("segments must be a non-empty list");
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    WithPrefix("segments[" + std::to_string(i) + "].", [&] { segments[i].Validate(); });
+  }
+  for (std::size_t i = 0; i < interruptions.size(); ++i) {
+    WithPrefix("interruptions[" + std::to_string(i) + "]: ", [&] { interruptions[i].Validate(); });
+  }
+}
+
+PathProgram PathProgram::FromParams(const Params& spec, const std::string& where) {
   const std::string pre = where + ": ";
-  if (!node["start_m"]) throw ConfigError(pre + "start_m is required ([x, y] in metres)");
+  WithPrefix(pre, [&] { spec.Validate(); });
   std::optional<PathProgram> prog;
   WithPrefix(pre, [&] {
     prog.emplace(ToVec(spec.start_m, "start_m"), spec.max_speed_m_per_s, spec.max_accel_m_per_s2);
-  });
-  if (!spec.segments || !spec.segments.IsSequence() || spec.segments.size() == 0) {
-    throw ConfigError(pre + "segments must be a non-empty list");
-  }
-  for (std::size_t i = 0; i < spec.segments.size(); ++i) {
-    const std::string key = "segments[" + std::to_string(i) + "]";
-    const YAML::Node sn = spec.segments[i];
-    if (!sn.IsMap() || !sn["type"]) throw ConfigError(pre + key + ": expected a map with a type");
-    SegmentSpec s;
-    s.type = sn["type"].as<std::string>();
-    ParamsLoader sl(sn, where + ": " + key);
-    s.VisitFields(sl);
-    sl.Finish();
-    auto need = [&](const char* k) {
-      if (!sn[k]) throw ConfigError(pre + key + "." + k + " is required for type " + s.type);
-    };
-    WithPrefix(pre, [&] {
+    for (const SegmentParams& s : spec.segments) {
       if (s.type == "move_to") {
-        need("to_m");
-        prog->MoveTo({s.to_m[0], s.to_m[1]}, s.speed_m_per_s == kNotGiven ? 0.0 : s.speed_m_per_s,
-                     s.accel_m_per_s2 == kNotGiven ? 0.0 : s.accel_m_per_s2, s.hold_s, s.beam_on);
+        prog->MoveTo({s.to_m[0], s.to_m[1]}, s.speed_m_per_s, s.accel_m_per_s2, s.hold_s, s.beam_on);
       } else if (s.type == "line") {
-        need("to_m");
         prog->Line({s.to_m[0], s.to_m[1]}, s.speed_m_per_s, s.accel_m_per_s2, s.beam_on);
       } else if (s.type == "arc") {
-        need("center_m");
-        need("sweep_deg");
         prog->Arc({s.center_m[0], s.center_m[1]}, s.sweep_rad, s.speed_m_per_s, s.accel_m_per_s2, s.beam_on);
       } else if (s.type == "dwell") {
-        need("duration_s");
         prog->Dwell(s.duration_s, s.beam_on);
-      } else if (s.type == "velocity_step") {
-        need("direction_deg");
-        need("speed_m_per_s");
-        need("duration_s");
-        prog->VelocityStep(s.direction_rad, s.speed_m_per_s, s.accel_m_per_s2, s.duration_s, s.beam_on);
       } else {
-        throw ConfigError(key + ".type: unknown segment type '" + s.type +
-                          "' (move_to, line, arc, dwell, velocity_step)");
+        prog->VelocityStep(s.direction_rad, s.speed_m_per_s, s.accel_m_per_s2, s.duration_s, s.beam_on);
       }
-    });
-  }
-  if (spec.interruptions && !spec.interruptions.IsNull()) {
-    if (!spec.interruptions.IsSequence()) throw ConfigError(pre + "interruptions must be a list");
-    for (std::size_t i = 0; i < spec.interruptions.size(); ++i) {
-      const std::string key = "interruptions[" + std::to_string(i) + "]";
-      InterruptionSpec is;
-      LoadParams(spec.interruptions[i], where + ": " + key, is);
-      if (!spec.interruptions[i]["start_s"] || !spec.interruptions[i]["end_s"]) {
-        throw ConfigError(pre + key + ": start_s and end_s are required");
-      }
-      WithPrefix(pre, [&] { prog->Interrupt(is.start_s, is.end_s); });
     }
-  }
+    for (const InterruptionParams& i : spec.interruptions) prog->Interrupt(i.start_s, i.end_s);
+  });
   return *prog;
+}
+
+PathProgram PathProgram::FromYaml(const YAML::Node& node, const std::string& where) {
+  if (!node || !node.IsMap()) throw ConfigError(where + ": expected a map with start_m and segments");
+  Params spec;
+  ParamsLoader loader = ParamsLoader::ForFile(node, where);
+  spec.VisitFields(loader);
+  loader.Finish();
+  return FromParams(spec, where);
 }
 
 PathProgram PathProgram::FromFile(const std::string& path) {

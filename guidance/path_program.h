@@ -40,6 +40,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -91,8 +93,81 @@ struct Interruption {
   double end_s = 0.0;
 };
 
+// One segment as a file states it. Only the keys of its type exist (a `line`
+// has no `center_m`); a speed or acceleration of 0 means the program's limit.
+struct SegmentParams {
+  static constexpr double kRequired = std::numeric_limits<double>::quiet_NaN();
+  std::string type;  // move_to | line | arc | dwell | velocity_step
+  bool beam_on = true;
+  std::array<double, 2> to_m{kRequired, kRequired};      // move_to, line
+  double hold_s = 0.0;                                    // move_to
+  std::array<double, 2> center_m{kRequired, kRequired};  // arc
+  double sweep_rad = kRequired;                           // arc (sweep_deg in files)
+  double direction_rad = kRequired;                       // velocity_step (direction_deg)
+  double speed_m_per_s = 0.0;                             // all but dwell
+  double accel_m_per_s2 = 0.0;
+  double duration_s = kRequired;                          // dwell, velocity_step
+
+  bool Known() const;  // a type this program understands
+  template <class V>
+  void VisitFields(V& v) {
+    v("type", type);
+    v("beam_on", beam_on);
+    // an unknown type keeps every key, so that Validate() reports the type, not a key
+    const bool any = !Known();
+    if (any || type == "move_to" || type == "line") v("to_m", to_m);
+    if (any || type == "move_to") v("hold_s", hold_s);
+    if (any || type == "arc") {
+      v("center_m", center_m);
+      v.Angle("sweep_deg", sweep_rad);
+    }
+    if (any || type == "velocity_step") v.Angle("direction_deg", direction_rad);
+    if (any || type != "dwell") {
+      v("speed_m_per_s", speed_m_per_s);
+      v("accel_m_per_s2", accel_m_per_s2);
+    }
+    if (any || type == "dwell" || type == "velocity_step") v("duration_s", duration_s);
+  }
+  void Validate() const;  // the type, and the keys it requires
+};
+
+struct InterruptionParams {
+  double start_s = SegmentParams::kRequired;
+  double end_s = SegmentParams::kRequired;
+  template <class V>
+  void VisitFields(V& v) {
+    v("start_s", start_s);
+    v("end_s", end_s);
+  }
+  void Validate() const;
+};
+
 class PathProgram {
  public:
+  // The program as a file states it (the YAML of the header comment).
+  struct Params {
+    std::array<double, 2> start_m{SegmentParams::kRequired, SegmentParams::kRequired};
+    double max_speed_m_per_s = 0.0;
+    double max_accel_m_per_s2 = 0.0;
+    std::vector<SegmentParams> segments;
+    std::vector<InterruptionParams> interruptions;
+
+    template <class V>
+    void VisitFields(V& v) {
+      v("start_m", start_m);
+      v("max_speed_m_per_s", max_speed_m_per_s);
+      v("max_accel_m_per_s2", max_accel_m_per_s2);
+      v.List("segments", segments);
+      v.List("interruptions", interruptions);
+    }
+    // Ranges only; the segments' geometry is checked when the program is built.
+    void Validate() const;
+  };
+
+  // Builds the program; `where` names the file (and key) in errors. Throws
+  // ConfigError naming the offending key (a speed above the limit, an arc of
+  // zero radius, ...).
+  static PathProgram FromParams(const Params& params, const std::string& where);
   // Builds a program from a YAML map; `where` names the file (and key) in errors.
   // Throws ConfigError naming the offending key.
   static PathProgram FromYaml(const YAML::Node& node, const std::string& where);

@@ -27,7 +27,7 @@ def compare(out, keys, labels, column, ylabel, title, name, show_band=True):
     fig, ax = plt.subplots(figsize=(8, 4))
     for key, label in zip(keys, labels):
         c = load(out, key)
-        ax.plot(c["t_s"], c[column], lw=1.0, label=label)
+        ax.plot(c["time_s"], c[column], lw=1.0, label=label)
     if show_band:
         band(ax)
     ax.set_xlabel("time (s)")
@@ -44,9 +44,9 @@ def two_panel(out, keys, labels, title, name, error_column="true_y_mm"):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for key, label in zip(keys, labels):
         c = load(out, key)
-        a1.plot(c["t_s"], c[error_column], lw=1.0, label=label)
-        a2.plot(c["t_s"], c["qd2_motion_rad_s"], lw=1.0, label=label)
-        lost = [t for t, m in zip(c["t_s"], c["mode"]) if m in ("lost", "reacquiring", "safe_stop")]
+        a1.plot(c["time_s"], c[error_column], lw=1.0, label=label)
+        a2.plot(c["time_s"], c["qd2_motion_rad_s"], lw=1.0, label=label)
+        lost = [t for t, m in zip(c["time_s"], c["mode"]) if m in ("lost", "reacquiring", "safe_stop")]
         if lost:
             for a in (a1, a2):
                 a.axvspan(min(lost), max(lost), color="0.9", zorder=0)

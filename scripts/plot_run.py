@@ -18,7 +18,7 @@ from timeseries import read_timeseries  # noqa: E402  (scripts/timeseries.py)
 
 def shade_modes(ax, c):
     """Grey background wherever the controller was not tracking the beam."""
-    t, mode = c["t_s"], c["mode"]
+    t, mode = c["time_s"], c["mode"]
     start = None
     for i, m in enumerate(mode):
         off = m not in ("tracking", "joint")
@@ -34,7 +34,7 @@ def main(folder):
     if not c:
         print(f"plot_run: {folder}/timeseries.csv is empty", file=sys.stderr)
         return 1
-    t = c["t_s"]
+    t = c["time_s"]
     fig, ax = plt.subplots(figsize=(8, 4.2))
     shade_modes(ax, c)
     ax.plot(t, c["true_y_mm"], lw=1.0, label="flexible axis (y)")

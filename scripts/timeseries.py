@@ -1,14 +1,15 @@
 """Reading a run folder's timeseries.csv for the plotting scripts.
 
-Columns come back as lists (numbers as floats, `mode` and `meas_status` as
-text), plus the derived `qd1_motion_rad_s` and `qd2_motion_rad_s`: the joint
-speed references without the zero-mean stiction dither, i.e. the motion the controller asked
-for (the paper's Figs. 6, 9 and 10 show that).
+The file is in SI units (its columns are declared once, in
+sim/loop/timeseries.cc). Columns come back as lists (numbers as floats,
+`mode` and `meas_status` as text), plus millimetre views of the offsets for
+the figures (`true_y_mm` from `true_y_m`, ...), which exist only here.
 """
 import csv
 from pathlib import Path
 
 TEXT_COLUMNS = ("mode", "meas_status")
+MM_VIEWS = ("true_x_m", "true_y_m", "meas_x_m", "meas_y_m", "deflection_m")
 
 
 def read_timeseries(folder):
@@ -18,7 +19,7 @@ def read_timeseries(folder):
     if not rows:
         return {}
     c = {k: [r[k] if k in TEXT_COLUMNS else float(r[k]) for r in rows] for k in rows[0]}
-    for j in ("qd1", "qd2"):
-        dither = c.get(j + "_dither_rad_s", [0.0] * len(rows))
-        c[j + "_motion_rad_s"] = [q - d for q, d in zip(c[j + "_ref_rad_s"], dither)]
+    for name in MM_VIEWS:
+        if name in c:
+            c[name[:-2] + "_mm"] = [1e3 * x for x in c[name]]
     return c

@@ -32,14 +32,15 @@ int main() {
               m.x_m * 1e3, m.y_m * 1e3);
 
   // one follower step on that offset, joint 2 at 90 degrees (128 of 512 counts)
-  beamguide::control::EndpointFollower follower{beamguide::control::EndpointFollower::Params{}};
+  beamguide::control::EndpointFollower follower{beamguide::control::EndpointFollower::Params{},
+                                                beamguide::control::NominalModel{}};
   beamguide::control::EndpointFollower::Input in;
   in.offset_T_m = {m.x_m, m.y_m};
   in.encoder2_count = 128;
   const auto out = follower.Step(in);
   std::printf("follower: v_T (%.4f, %.4f) m/s -> joint speeds (%.4f, %.4f) rad/s\n", out.v_T_m_s.x(),
-              out.v_T_m_s.y(), out.qd_ref_rad_s.x(), out.qd_ref_rad_s.y());
+              out.v_T_m_s.y(), out.qd_motion_rad_s.x(), out.qd_motion_rad_s.y());
   const bool ok = m.found() && std::abs(m.u_px - u0) < 0.05 && std::abs(m.v_px - v0) < 0.05 &&
-                  std::isfinite(out.qd_ref_rad_s.x()) && std::isfinite(out.qd_ref_rad_s.y());
+                  std::isfinite(out.qd_motion_rad_s.x()) && std::isfinite(out.qd_motion_rad_s.y());
   return ok ? 0 : 1;
 }

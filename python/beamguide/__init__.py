@@ -20,7 +20,7 @@ from ._core import (ConfigError, Detector, Frames, InputError, __version__, crlb
 from . import _core
 
 __all__ = ["ConfigError", "InputError", "Detector", "Frames", "RunResult", "crlb", "detect",
-           "detector_names", "open_frames", "render", "run", "__version__", "revision"]
+           "detector_names", "open_frames", "render", "run", "timeseries_columns", "__version__", "revision"]
 
 
 def detect(image, name="cog", params=None, camera=None, bit_depth=0):
@@ -57,16 +57,20 @@ class RunResult:
             len(next(iter(self.timeseries.values()), [])), len(self.events), ", ".join(sorted(self.metrics)))
 
 
+def timeseries_columns():
+    """The time-series columns as the library declares them: a list of dicts
+    with name, unit (SI; "" for a flag or a name), description and numeric."""
+    return [dict(name=n, unit=u, description=d, numeric=num) for n, u, d, num in _core._timeseries_columns()]
+
+
 def _columns(text):
+    numeric = {c["name"]: c["numeric"] for c in timeseries_columns()}
     rows = list(csv.reader(io.StringIO(text)))
     header, body = rows[0], rows[1:]
     out = {}
     for k, name in enumerate(header):
         cells = [r[k] for r in body]
-        try:
-            out[name] = np.array([float(c) for c in cells], dtype=float)
-        except ValueError:
-            out[name] = np.array(cells)
+        out[name] = np.array([float(c) for c in cells], dtype=float) if numeric[name] else np.array(cells)
     return out
 
 

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "beamguide/common/config_reader.h"
@@ -12,6 +13,7 @@
 #include "beamguide/sim/loop/run_folder.h"
 #include "beamguide/sim/loop/run_metrics.h"
 #include "beamguide/sim/loop/scenario.h"
+#include "beamguide/sim/loop/timeseries.h"
 #include "beamguide/sim/optics/camera_renderer.h"
 #include "bindings.h"
 #include "convert.h"
@@ -51,7 +53,6 @@ py::tuple Render(double u_px, double v_px, const py::object& params, std::uint64
 py::dict RunScenario(const std::string& path, const std::vector<std::string>& overrides,
                      const std::optional<std::string>& out) {
   const sim::Scenario scenario = sim::LoadScenario(path, overrides);
-  sim::CheckScenarioBlocks(scenario);
   sim::RunResult result;
   sim::RunMetrics metrics;
   std::string metrics_json, timeseries, events;
@@ -60,7 +61,7 @@ py::dict RunScenario(const std::string& path, const std::vector<std::string>& ov
     result = sim::RunScenario(scenario);
     metrics = sim::ComputeMetrics(scenario, result);
     metrics_json = sim::MetricsJson(scenario, result, metrics);
-    timeseries = sim::TimeSeriesCsv(result);
+    timeseries = sim::TimeSeriesCsv(result);  // columns: sim/loop/timeseries.h
     events = sim::EventsCsv(result);
     if (out) sim::WriteRunFolder(*out, scenario, result, metrics);
   }
@@ -81,6 +82,11 @@ void BindSim(py::module_& m) {
         "the exposure, if given). params: the camera renderer's keys (sim/optics/camera_renderer.h) as a dict.\n"
         "Returns (image as uint16 array, truth dict). Same seed and index, same bytes.");
   m.def("_run_scenario", &RunScenario, py::arg("path"), py::arg("overrides"), py::arg("out") = py::none());
+  m.def("_timeseries_columns", [] {
+    std::vector<std::tuple<std::string, std::string, std::string, bool>> out;
+    for (const auto& c : sim::TimeSeriesColumns()) out.emplace_back(c.name, c.unit, c.description, c.numeric);
+    return out;
+  });
 }
 
 }  // namespace beamguide::python

@@ -40,12 +40,12 @@ def test_run_gives_the_tools_metrics_and_timeseries(cli, source_dir, tmp_path):
     assert strip(r.metrics) == strip(tool)
     # the time series are the tool's columns, as numpy
     ts = r.timeseries
-    assert ts["t_s"].shape[0] > 500 and ts["t_s"][-1] == pytest.approx(1.5, abs=2e-3)
+    assert ts["time_s"].shape[0] > 500 and ts["time_s"][-1] == pytest.approx(1.5, abs=2e-3)
     assert (tmp_path / "py/timeseries.csv").read_text() == (tmp_path / "cli/timeseries.csv").read_text()
     # physics, not only bytes: the impulse at 0.5 s decays under endpoint control
     # inside the paper's 0.12 mm band well before its 0.75 s
-    peak = np.abs(ts["true_y_mm"]).max()
-    late = np.abs(ts["true_y_mm"][ts["t_s"] > 1.25]).max()
+    peak = 1e3 * np.abs(ts["true_y_m"]).max()
+    late = 1e3 * np.abs(ts["true_y_m"][ts["time_s"] > 1.25]).max()
     assert late < 0.12 < peak and r.metrics["settle_time_s"] < 0.75
 
 

@@ -1,4 +1,4 @@
 beamguide_module(beamguide_sim_loop sim_loop
-  SOURCES scenario.cc sensor_chain.cc closed_loop.cc metrics.cc run_metrics.cc run_folder.cc paper.cc identify.cc
+  SOURCES scenario.cc sensor_chain.cc closed_loop.cc timeseries.cc metrics.cc run_metrics.cc run_folder.cc paper.cc identify.cc
   PUBLIC beamguide_common beamguide_control beamguide_guidance beamguide_vision beamguide_sim_arm
          beamguide_sim_optics nlohmann_json::nlohmann_json yaml-cpp Eigen3::Eigen)

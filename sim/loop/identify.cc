@@ -42,8 +42,9 @@ std::complex<double> FitSinusoid(const std::vector<double>& t, const std::vector
 
 // One stepped sine: the tip velocity per commanded velocity at f.
 std::complex<double> MeasureOneFrequency(const Scenario& s, const FrequencyResponseParams& p, double f_hz) {
-  ArmPlant plant(s.arm);
-  const control::Encoder encoder2(s.arm.joint2.encoder);
+  ArmPlant plant(s.arm.plant);
+  const control::NominalModel model = s.NominalModel();
+  const control::Encoder encoder2(model.encoder2);
   const ArmState initial = plant.State();
   const Eigen::Vector2d axis_T = p.axis == 0 ? Eigen::Vector2d::UnitX() : Eigen::Vector2d::UnitY();
   const Eigen::Vector2d axis_W = control::ToolToWorld(initial.q_rad.sum(), axis_T);
@@ -69,7 +70,7 @@ std::complex<double> MeasureOneFrequency(const Scenario& s, const FrequencyRespo
     const double theta2 = encoder2.Angle(st.encoder2_counts);
     const Eigen::Vector2d v_T = (p.bias_speed_m_s + p.amplitude_m_s * std::sin(w * time_s)) * axis_T;
     const Eigen::Vector2d qd =
-        control::Eq1ToolRateToJointRate(s.follower.geometry, std::sin(theta2), std::cos(theta2), v_T);
+        control::Eq1ToolRateToJointRate(model.geometry, std::sin(theta2), std::cos(theta2), v_T);
     plant.SetJointSpeedReference(qd.x(), qd.y());
     plant.Advance(dt);
   }
@@ -94,9 +95,8 @@ void FrequencyResponseParams::Validate() const {
 }
 
 double MeasurementDelay(const Scenario& s) {
-  if (s.sensor_type == "camera") {
-    CameraRenderer::Params cam;
-    LoadParams(s.sensor_params, s.source + ": sensor.camera", cam);
+  if (s.sensor.type == "camera") {
+    const CameraRenderer::Params& cam = s.sensor.camera;
     return 0.5 * cam.exposure_s + cam.readout_latency_s + s.control_period_s;
   }
   return s.control_period_s;
@@ -204,7 +204,7 @@ FrequencyResponse MeasureFrequencyResponse(const Scenario& s, const FrequencyRes
     const double w = kTwoPi * pt.frequency_hz;
     pt.h = MeasureOneFrequency(s, params, pt.frequency_hz);
     pt.plant = pt.h / std::complex<double>(0.0, w);
-    pt.controller = control::FollowerFeedbackResponse(s.follower, params.axis, pt.frequency_hz);
+    pt.controller = control::FollowerFeedbackResponse(s.controller.follower, s.control_period_s, params.axis, pt.frequency_hz);
     pt.loop = pt.controller * pt.plant * std::polar(1.0, -w * r.delay_s);
     pt.sensitivity = 1.0 / (1.0 + pt.loop);
     r.points.push_back(pt);
@@ -233,12 +233,12 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
   j["amplitude_m_s"] = r.params.amplitude_m_s;
   j["bias_speed_m_s"] = r.params.bias_speed_m_s;
   j["delay_s"] = r.delay_s;
-  j["follower"] = {{"kp_per_s", r.params.axis == 0 ? s.follower.kp_x_per_s : s.follower.kp_y_per_s},
-                   {"ki_per_s2", r.params.axis == 0 ? s.follower.ki_x_per_s2 : s.follower.ki_y_per_s2},
+  j["follower"] = {{"kp_per_s", r.params.axis == 0 ? s.controller.follower.kp_x_per_s : s.controller.follower.kp_y_per_s},
+                   {"ki_per_s2", r.params.axis == 0 ? s.controller.follower.ki_x_per_s2 : s.controller.follower.ki_y_per_s2},
                    {"damping_gain_per_s",
-                    r.params.axis == 0 ? s.follower.damping_gain_x_per_s : s.follower.damping_gain_y_per_s},
-                   {"mode_hz", s.follower.mode_hz},
-                   {"bandpass_q", s.follower.bandpass_q}};
+                    r.params.axis == 0 ? s.controller.follower.damping_gain_x_per_s : s.controller.follower.damping_gain_y_per_s},
+                   {"mode_hz", s.controller.follower.mode_hz},
+                   {"bandpass_q", s.controller.follower.bandpass_q}};
   j["resonance_hz"] = m.resonance_hz;
   j["resonance_gain"] = m.resonance_gain;
   j["fit"] = {{"frequency_hz", r.fit.frequency_hz},

@@ -82,7 +82,7 @@ struct FrequencyResponse {
   ResonanceFit fit;
 };
 
-// Measures the arm's response and closes the loop with scenario.follower.
+// Measures the arm's response and closes the loop with scenario.controller.follower.
 FrequencyResponse MeasureFrequencyResponse(const Scenario& scenario, const FrequencyResponseParams& params);
 
 // The margins of a measured response (points must be sorted by frequency).

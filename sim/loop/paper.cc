@@ -43,7 +43,7 @@ std::vector<PaperRun> PaperRuns(const std::string& dir) {
     r.key = row[0];
     r.scenario = dir + "/" + row[1];
     r.loaded = LoadScenario(r.scenario);
-    CheckScenarioBlocks(r.loaded);  // all configuration errors surface before any run
+    // LoadScenario checked every block: all configuration errors surface before any run
     runs.push_back(std::move(r));
   }
   return runs;
@@ -127,17 +127,17 @@ std::string Fmt(double x, int digits = 2) {
 double PredictedToleranceMiss(const Scenario& s) {
   // the joint controller servoes the nominal inverse kinematics of the
   // target; the true arm puts the tip at FK_true of those joint readings
-  const YAML::Node segments = s.program["segments"];
   Eigen::Vector2d target(0, 0);
-  for (const auto& seg : segments) {
-    if (seg["to_m"]) target = {seg["to_m"][0].as<double>(), seg["to_m"][1].as<double>()};
+  for (const auto& seg : s.guidance.program.segments) {
+    if (seg.type == "move_to" || seg.type == "line") target = {seg.to_m[0], seg.to_m[1]};
   }
-  const control::TwoLinkGeometry nominal{s.arm.geometry.link1_length_m, s.arm.geometry.link2_length_m};
-  const control::TwoLinkGeometry truth{s.arm.geometry.true_link1_m(), s.arm.geometry.true_link2_m()};
+  const ArmPlant::GeometryParams& g = s.arm.plant.geometry;
+  const control::TwoLinkGeometry nominal = s.NominalModel().geometry;
+  const control::TwoLinkGeometry truth{g.true_link1_m(), g.true_link2_m()};
   Eigen::Vector2d q;
   if (!control::InverseKinematics(nominal, target, control::ElbowBranch::kPositive, &q)) return NAN;
-  q[0] += s.arm.geometry.joint1_zero_offset_rad;
-  q[1] += s.arm.geometry.joint2_zero_offset_rad + s.arm.geometry.link_angle_error_rad;
+  q[0] += g.joint1_zero_offset_rad;
+  q[1] += g.joint2_zero_offset_rad + g.link_angle_error_rad;
   return (control::ForwardKinematics(truth, q) - target).norm();
 }
 
@@ -183,7 +183,7 @@ std::string PaperReportMarkdown(const std::vector<PaperRun>& runs, double rtf, d
   o << "# Koren & Shoham (1987), section 4, reproduced by beamguide\n\n"
     << "Every run is image-in-loop: a Bullet arm with a 6 Hz flexible link, a steering mirror with a "
        "0.01 s motor lag, a 128 x 128 camera rendered every 0.8 ms with shot, read and dark noise, the "
-    << Find(runs, "impulse_endpoint").loaded.detector_name
+    << Find(runs, "impulse_endpoint").loaded.detector_name()
     << " detector, and the controller seeing only the detector, the coarse 512-count joint-2 encoder and "
        "the guidance system's announcements (joint control: fine encoders on both joints). Each row's run "
        "folder holds the configuration, time series, events, metrics and plots.\n\n"

@@ -15,9 +15,8 @@
 #include "beamguide/common/share_dir.h"
 #include "beamguide/common/shell_quote.h"
 #include "beamguide/common/errors.h"
-#include "beamguide/control/supervisor.h"
-#include "beamguide/vision/spot_measurement.h"
 #include "beamguide/sim/loop/json_number.h"
+#include "beamguide/sim/loop/timeseries.h"
 
 namespace beamguide::sim {
 
@@ -30,30 +29,7 @@ std::string Num(double x) {
   return buf;
 }
 
-std::string ModeName(int mode) {
-  return mode < 0 ? "joint" : control::ToString(static_cast<control::SupervisorMode>(mode));
-}
-
 }  // namespace
-
-std::string TimeSeriesCsv(const RunResult& r) {
-  std::ostringstream out;
-  out << "t_s,mode,beam_on,true_x_mm,true_y_mm,meas_found,meas_status,meas_x_mm,meas_y_mm,q1_rad,q2_rad,"
-         "qd1_ref_rad_s,qd2_ref_rad_s,encoder2,theta1_est_rad,beam_x_m,beam_y_m,cmd_x_m,cmd_y_m,tip_x_m,tip_y_m,"
-         "target_x_m,target_y_m,deflection_mm,qd1_dither_rad_s,qd2_dither_rad_s\n";
-  for (const auto& s : r.samples) {
-    out << Num(s.t_s) << ',' << ModeName(s.mode) << ',' << (s.beam_on ? 1 : 0) << ',' << Num(s.true_x_m * 1e3)
-        << ',' << Num(s.true_y_m * 1e3) << ',' << (s.meas_found ? 1 : 0) << ','
-        << vision::ToString(static_cast<vision::SpotStatus>(s.meas_status)) << ',' << Num(s.meas_x_m * 1e3) << ','
-        << Num(s.meas_y_m * 1e3) << ',' << Num(s.q1_rad) << ',' << Num(s.q2_rad) << ',' << Num(s.qd1_ref_rad_s)
-        << ',' << Num(s.qd2_ref_rad_s) << ',' << s.encoder2 << ',' << Num(s.theta1_est_rad) << ','
-        << Num(s.beam_x_m) << ',' << Num(s.beam_y_m) << ',' << Num(s.cmd_x_m) << ',' << Num(s.cmd_y_m) << ','
-        << Num(s.tip_x_m) << ',' << Num(s.tip_y_m) << ',' << Num(s.target_x_m) << ',' << Num(s.target_y_m) << ','
-        << Num(s.deflection_m * 1e3) << ',' << Num(s.qd1_dither_rad_s) << ','
-        << Num(s.qd2_dither_rad_s) << '\n';
-  }
-  return out.str();
-}
 
 std::string EventsCsv(const RunResult& r) {
   std::ostringstream out;
@@ -67,9 +43,9 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   nlohmann::json j;
   j["beamguide"] = {{"version", BuildVersion()}, {"revision", BuildRevision()}};
   j["scenario"] = s.name;
-  j["controller"] = s.controller_mode;
-  j["sensor"] = s.sensor_type;
-  j["detector"] = s.detector_name;
+  j["controller"] = s.controller.mode;
+  j["sensor"] = s.sensor.type;
+  j["detector"] = s.detector_name();
   j["seed"] = s.seed;
   j["settle_time_s"] = JsonNumber(m.settle_time_s);
   j["steady_error_mm"] = JsonNumber(m.steady_error_mm);

@@ -14,8 +14,7 @@ namespace beamguide::sim {
 void WriteRunFolder(const std::string& dir, const Scenario& scenario, const RunResult& result,
                     const RunMetrics& metrics);
 
-// timeseries.csv's and events.csv's content.
-std::string TimeSeriesCsv(const RunResult& result);
+// events.csv's content (timeseries.csv's: sim/loop/timeseries.h).
 std::string EventsCsv(const RunResult& result);
 
 // metrics.json's content.

@@ -13,7 +13,7 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
   RunMetrics m;
   std::vector<double> t, ex, ey, en;
   for (const auto& row : r.samples) {
-    t.push_back(row.t_s);
+    t.push_back(row.time_s);
     ex.push_back(row.true_x_m);
     ey.push_back(row.true_y_m);
     en.push_back(std::hypot(row.true_x_m, row.true_y_m));

@@ -128,34 +128,57 @@ YAML::Node DetectorConfigFor(const YAML::Node& given, const CameraRenderer::Para
 
 }  // namespace
 
-std::unique_ptr<SensorChain> MakeSensorChain(const std::string& type, const YAML::Node& sensor_params,
-                                             const std::string& detector_name, const YAML::Node& detector_params,
-                                             const Rng& rng, const std::string& where) {
-  if (type == "camera") {
-    CameraRenderer::Params cam;
-    LoadParams(sensor_params, where + ": sensor.camera", cam);
-    const vision::CameraModel model(cam.camera);
-    auto detector = vision::MakeSpotDetector(detector_name, DetectorConfigFor(detector_params, cam), model);
-    return std::make_unique<CameraChain>(cam, std::move(detector), rng);
+namespace {
+
+// The detector of the chain. It is told what it was calibrated for: the
+// camera's gain, black level and read noise; the PSD's length; the quad cell's
+// size, gap and spot.
+std::unique_ptr<vision::SpotDetector> MakeCameraDetector(const SensorSetup& sensor, const DetectorSetup& detector) {
+  const vision::CameraModel model(sensor.camera.camera);
+  return vision::MakeSpotDetector(detector.name, DetectorConfigFor(detector.params, sensor.camera), model);
+}
+
+std::unique_ptr<vision::ElectrodeDetector> MakeElectrodeDetector(const SensorSetup& sensor,
+                                                                 const DetectorSetup& detector) {
+  YAML::Node cfg = detector.params ? YAML::Clone(detector.params) : YAML::Node(YAML::NodeType::Map);
+  if (sensor.type == "psd") {
+    if (!cfg["active_length_m"]) cfg["active_length_m"] = sensor.psd.active_length_m;
+    return vision::MakeElectrodeDetector("psd", cfg);
   }
-  YAML::Node cfg = detector_params ? YAML::Clone(detector_params) : YAML::Node(YAML::NodeType::Map);
-  if (type == "psd") {
-    PsdRenderer::Params psd;
-    LoadParams(sensor_params, where + ": sensor.psd", psd);
-    if (!cfg["active_length_m"]) cfg["active_length_m"] = psd.active_length_m;
-    return std::make_unique<ElectrodeChain<PsdRenderer>>(psd, vision::MakeElectrodeDetector("psd", cfg), rng);
+  const QuadCellRenderer::Params& quad = sensor.quad_cell;
+  if (!cfg["active_size_m"]) cfg["active_size_m"] = quad.cell_size_m;
+  if (!cfg["gap_m"]) cfg["gap_m"] = quad.gap_m;
+  if (!cfg["spot_sigma_m"]) cfg["spot_sigma_m"] = quad.diode.beam_diameter_m / 4.0;
+  return vision::MakeElectrodeDetector("quad-cell", cfg);
+}
+
+}  // namespace
+
+std::unique_ptr<SensorChain> MakeSensorChain(const SensorSetup& sensor, const DetectorSetup& detector,
+                                             const Rng& rng) {
+  if (sensor.type == "camera") {
+    return std::make_unique<CameraChain>(sensor.camera, MakeCameraDetector(sensor, detector), rng);
   }
-  if (type == "quad-cell") {
-    QuadCellRenderer::Params quad;
-    LoadParams(sensor_params, where + ": sensor.quad_cell", quad);
-    // the detector is told the cell and the spot it was calibrated for
-    if (!cfg["active_size_m"]) cfg["active_size_m"] = quad.cell_size_m;
-    if (!cfg["gap_m"]) cfg["gap_m"] = quad.gap_m;
-    if (!cfg["spot_sigma_m"]) cfg["spot_sigma_m"] = quad.diode.beam_diameter_m / 4.0;
-    return std::make_unique<ElectrodeChain<QuadCellRenderer>>(quad, vision::MakeElectrodeDetector("quad-cell", cfg),
-                                                               rng);
+  if (sensor.type == "psd") {
+    return std::make_unique<ElectrodeChain<PsdRenderer>>(sensor.psd, MakeElectrodeDetector(sensor, detector), rng);
   }
-  throw ConfigError(where + ": sensor.type '" + type + "' is not camera, psd or quad-cell");
+  if (sensor.type == "quad-cell") {
+    return std::make_unique<ElectrodeChain<QuadCellRenderer>>(sensor.quad_cell,
+                                                               MakeElectrodeDetector(sensor, detector), rng);
+  }
+  throw ConfigError("sensor.type '" + sensor.type + "' is not camera, psd or quad-cell");
+}
+
+void CheckDetector(const SensorSetup& sensor, const DetectorSetup& detector) {
+  try {
+    if (sensor.type == "camera") {
+      (void)MakeCameraDetector(sensor, detector);
+    } else {
+      (void)MakeElectrodeDetector(sensor, detector);
+    }
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string("detector: ") + e.what());
+  }
 }
 
 }  // namespace beamguide::sim

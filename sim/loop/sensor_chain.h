@@ -14,6 +14,7 @@
 #include <string>
 
 #include "beamguide/common/rng.h"
+#include "beamguide/sim/loop/scenario.h"
 #include "beamguide/sim/optics/beam_hit.h"
 #include "beamguide/vision/image_frame.h"
 #include "beamguide/vision/spot_measurement.h"
@@ -61,10 +62,12 @@ class SensorChain {
   bool have_latest_ = false;
 };
 
-// Builds the chain of sensor type "camera", "psd" or "quad-cell" with its
-// optics params and (camera) detector; `rng` is the sensor's own stream.
-std::unique_ptr<SensorChain> MakeSensorChain(const std::string& type, const YAML::Node& sensor_params,
-                                             const std::string& detector_name, const YAML::Node& detector_params,
-                                             const Rng& rng, const std::string& where);
+// Builds the chain of the sensor's type (camera, psd or quad-cell) with its
+// optics and its detector; `rng` is the sensor's own stream.
+std::unique_ptr<SensorChain> MakeSensorChain(const SensorSetup& sensor, const DetectorSetup& detector, const Rng& rng);
+
+// Builds only the detector the chain would use: a ConfigError for an unknown
+// name or key, or a bad value, before anything runs.
+void CheckDetector(const SensorSetup& sensor, const DetectorSetup& detector);
 
 }  // namespace beamguide::sim

@@ -14,6 +14,13 @@ using testing::IdealArm;
 
 constexpr double kDt = 0.0008;
 
+// The paper's arm as the controller knows it, at the 0.8 ms cycle.
+NominalModel Model() {
+  NominalModel m;
+  m.period_s = kDt;
+  return m;
+}
+
 struct RunResult {
   Eigen::Vector2d final_offset_T;  // spot minus tool, in T, at the end
   Eigen::Vector2d final_beam_v_T;  // beam velocity in T at the end
@@ -23,10 +30,9 @@ struct RunResult {
 
 // Drives the ideal arm after a beam that starts at the tip and moves at v_W.
 RunResult Follow(EndpointFollower::Params params, const Eigen::Vector2d& v_W, double duration_s) {
-  params.period_s = kDt;
-  EndpointFollower follower(params);
+  EndpointFollower follower(params, Model());
   IdealArm arm;
-  const Encoder encoder(params.encoder2);
+  const Encoder encoder(Model().encoder2);
   const Eigen::Vector2d start = arm.tip_W();
   RunResult r;
   Eigen::Vector2d previous = Eigen::Vector2d::Zero();
@@ -38,13 +44,13 @@ RunResult Follow(EndpointFollower::Params params, const Eigen::Vector2d& v_W, do
     in.encoder2_count = encoder.Count(arm.q[1]);
     in.beam_velocity_T_m_s = WorldToTool(arm.q[0] + arm.q[1], v_W);
     const auto out = follower.Step(in);
-    r.max_speed1 = std::fmax(r.max_speed1, std::fabs(out.qd_ref_rad_s[0]));
-    r.max_speed2 = std::fmax(r.max_speed2, std::fabs(out.qd_ref_rad_s[1]));
-    r.max_accel1 = std::fmax(r.max_accel1, std::fabs(out.qd_ref_rad_s[0] - previous[0]) / kDt);
-    r.max_accel2 = std::fmax(r.max_accel2, std::fabs(out.qd_ref_rad_s[1] - previous[1]) / kDt);
+    r.max_speed1 = std::fmax(r.max_speed1, std::fabs(out.qd_motion_rad_s[0]));
+    r.max_speed2 = std::fmax(r.max_speed2, std::fabs(out.qd_motion_rad_s[1]));
+    r.max_accel1 = std::fmax(r.max_accel1, std::fabs(out.qd_motion_rad_s[0] - previous[0]) / kDt);
+    r.max_accel2 = std::fmax(r.max_accel2, std::fabs(out.qd_motion_rad_s[1] - previous[1]) / kDt);
     r.any_near_singular |= out.near_singular;
-    previous = out.qd_ref_rad_s;
-    arm.Step(out.qd_ref_rad_s, kDt);
+    previous = out.qd_motion_rad_s;
+    arm.Step(out.qd_motion_rad_s, kDt);
   }
   const Eigen::Vector2d beam_end = start + v_W * (ticks * kDt);
   r.final_offset_T = arm.OffsetT(beam_end);
@@ -95,10 +101,9 @@ TEST(EndpointFollower, ConvergesOntoAStillBeamAndRespectsItsLimits) {
   p.limits.max_speed2_rad_s = 0.6;
   p.limits.max_accel1_rad_s2 = 5.0;
   p.limits.max_accel2_rad_s2 = 6.0;
-  p.period_s = kDt;
-  EndpointFollower follower(p);
+  EndpointFollower follower(p, Model());
   IdealArm arm;
-  const Encoder encoder(p.encoder2);
+  const Encoder encoder(Model().encoder2);
   const Eigen::Vector2d beam = arm.tip_W() + Eigen::Vector2d(0.05, 0.04);  // 64 mm away
   Eigen::Vector2d previous = Eigen::Vector2d::Zero();
   bool was_limited = false;
@@ -107,13 +112,13 @@ TEST(EndpointFollower, ConvergesOntoAStillBeamAndRespectsItsLimits) {
     in.offset_T_m = arm.OffsetT(beam);
     in.encoder2_count = encoder.Count(arm.q[1]);
     const auto out = follower.Step(in);
-    ASSERT_LE(std::fabs(out.qd_ref_rad_s[0]), 0.5 + 1e-12);
-    ASSERT_LE(std::fabs(out.qd_ref_rad_s[1]), 0.6 + 1e-12);
-    ASSERT_LE(std::fabs(out.qd_ref_rad_s[0] - previous[0]), 5.0 * kDt + 1e-12);
-    ASSERT_LE(std::fabs(out.qd_ref_rad_s[1] - previous[1]), 6.0 * kDt + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_motion_rad_s[0]), 0.5 + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_motion_rad_s[1]), 0.6 + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_motion_rad_s[0] - previous[0]), 5.0 * kDt + 1e-12);
+    ASSERT_LE(std::fabs(out.qd_motion_rad_s[1] - previous[1]), 6.0 * kDt + 1e-12);
     was_limited |= out.speed_limited || out.accel_limited;
-    previous = out.qd_ref_rad_s;
-    arm.Step(out.qd_ref_rad_s, kDt);
+    previous = out.qd_motion_rad_s;
+    arm.Step(out.qd_motion_rad_s, kDt);
   }
   EXPECT_TRUE(was_limited);
   EXPECT_LT(arm.OffsetT(beam).norm(), 1e-6);
@@ -127,7 +132,7 @@ TEST(EndpointFollower, StaysBoundedAndReportsNearTheSingularity) {
   p.limits.max_speed2_rad_s = 1e3;
   p.limits.max_accel1_rad_s2 = 1e9;
   p.limits.max_accel2_rad_s2 = 1e9;
-  EndpointFollower follower(p);
+  EndpointFollower follower(p, Model());
   for (std::int64_t count : {0, -1, 255, 256, 1}) {  // theta2 = +-0.35 deg and 180 +- 0.35 deg
     follower.Reset();
     EndpointFollower::Input in;
@@ -136,7 +141,7 @@ TEST(EndpointFollower, StaysBoundedAndReportsNearTheSingularity) {
     const auto out = follower.Step(in);
     EXPECT_TRUE(out.near_singular) << count;
     const double bound = out.v_T_m_s.norm() / (2.0 * p.singularity.lambda_max_m);
-    EXPECT_LE(out.qd_ref_rad_s.norm(), bound * 1.0001) << count;
+    EXPECT_LE(out.qd_motion_rad_s.norm(), bound * 1.0001) << count;
   }
   follower.Reset();
   EndpointFollower::Input in;
@@ -154,7 +159,7 @@ TEST(EndpointFollower, DeflectionFeedbackReversesTheLawAtTheModeOnly) {
   p.damping_gain_y_per_s = 30.0;
   p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
   auto ratio_at = [&](double f_hz) {
-    EndpointFollower follower(p);
+    EndpointFollower follower(p, Model());
     const double w = 2 * M_PI * f_hz;
     double s = 0, ee = 0;
     const int n0 = static_cast<int>(20 / f_hz / kDt), n = static_cast<int>(10 / f_hz / kDt);
@@ -184,7 +189,7 @@ TEST(EndpointFollower, FeedbackResponseIsTheStepLawsResponse) {
   p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
   for (int ticks_per_period : {2000, 400, 100}) {  // 0.625, 3.125 (the centre), 12.5 Hz
     const double f_hz = 1.0 / (ticks_per_period * kDt);
-    EndpointFollower follower(p);
+    EndpointFollower follower(p, Model());
     const double w = 2 * M_PI * f_hz;
     const int n0 = 30 * ticks_per_period, n = 20 * ticks_per_period;  // whole periods
     std::complex<double> num = 0, den = 0;
@@ -201,13 +206,13 @@ TEST(EndpointFollower, FeedbackResponseIsTheStepLawsResponse) {
       }
     }
     const std::complex<double> measured = num / den;
-    const std::complex<double> predicted = FollowerFeedbackResponse(p, 1, f_hz);
+    const std::complex<double> predicted = FollowerFeedbackResponse(p, kDt, 1, f_hz);
     EXPECT_LT(std::abs(measured - predicted), 0.01 * std::abs(predicted)) << f_hz << " Hz";
   }
   // at its centre the band-pass is real: the law's gain there is kp - g (the notch)
   p.ki_y_per_s2 = 0.0;
-  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, 1, 3.125)), 15.0 - 10.5, 1e-6);
-  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, 0, 3.125)), p.kp_x_per_s, 1e-9);  // x: no band-pass
+  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, kDt, 1, 3.125)), 15.0 - 10.5, 1e-6);
+  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, kDt, 0, 3.125)), p.kp_x_per_s, 1e-9);  // x: no band-pass
 }
 
 // The stiction dither: a zero-mean sine of the set amplitude on the joint's
@@ -217,16 +222,18 @@ TEST(EndpointFollower, DitherIsAZeroMeanSineAfterTheLimits) {
   p.dither2_rad_s = 0.04;
   p.dither_hz = 125.0;
   p.limits.max_accel2_rad_s2 = 1.0;  // the dither's 31 rad/s^2 would be clipped if it went through them
-  EndpointFollower follower(p);
+  EndpointFollower follower(p, Model());
   const int n = 10 * 10;  // ten periods of 10 ticks
   double sum = 0, peak = 0, peak1 = 0;
   for (int k = 0; k < n; ++k) {
     EndpointFollower::Input in;
     in.encoder2_count = 128;
     const auto out = follower.Step(in);  // beam on the tool point: no motion asked
-    sum += out.qd_ref_rad_s.y();
-    peak = std::max(peak, std::abs(out.qd_ref_rad_s.y()));
-    peak1 = std::max(peak1, std::abs(out.qd_ref_rad_s.x()));
+    EXPECT_EQ(out.qd_motion_rad_s.norm(), 0.0);  // the dither is not part of the motion
+    const Eigen::Vector2d drive = out.qd_motion_rad_s + out.dither_rad_s;
+    sum += drive.y();
+    peak = std::max(peak, std::abs(drive.y()));
+    peak1 = std::max(peak1, std::abs(drive.x()));
   }
   EXPECT_NEAR(sum / n, 0.0, 1e-12);
   EXPECT_NEAR(peak, 0.04 * std::sin(2 * M_PI * 0.2), 1e-9);  // the ticks land at 0, 36, 72 ... deg
@@ -244,7 +251,7 @@ TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
   p.feedforward_inverse_rolloff_hz = 10.0;
   p.limits.max_accel1_rad_s2 = p.limits.max_accel2_rad_s2 = 1e9;
   p.limits.max_speed1_rad_s = p.limits.max_speed2_rad_s = 1e9;
-  EndpointFollower constant(p);
+  EndpointFollower constant(p, Model());
   EndpointFollower::Output out;
   for (int k = 0; k < 2000; ++k) {
     EndpointFollower::Input in;
@@ -253,7 +260,7 @@ TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
     out = constant.Step(in);
   }
   EXPECT_NEAR(out.v_T_m_s.y(), 0.1, 1e-9);
-  EndpointFollower sine(p);
+  EndpointFollower sine(p, Model());
   const double w = 2 * M_PI * p.feedforward_inverse_mode_hz;
   std::complex<double> num = 0, den = 0;
   for (int k = 0; k < 60 * 300; ++k) {
@@ -277,7 +284,7 @@ TEST(EndpointFollower, AMissedFrameFeedsBackNothing) {
   p.kp_y_per_s = 15.0;
   p.damping_gain_y_per_s = 10.5;
   p.mode_hz = 3.5;
-  EndpointFollower follower(p);
+  EndpointFollower follower(p, Model());
   for (int k = 0; k < 200; ++k) {
     EndpointFollower::Input in;
     in.encoder2_count = 128;
@@ -294,26 +301,32 @@ TEST(EndpointFollower, AMissedFrameFeedsBackNothing) {
 }
 
 TEST(EndpointFollower, BadParametersNameTheField) {
-  auto expect_names = [](EndpointFollower::Params p, const std::string& field) {
+  auto expect_names = [](EndpointFollower::Params p, const std::string& field, NominalModel model = Model()) {
     try {
-      EndpointFollower f(p);
+      EndpointFollower f(p, model);
       ADD_FAILURE() << "no error for " << field;
     } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };
   EndpointFollower::Params p;
-  p.geometry.link2_length_m = -0.75;
-  expect_names(p, "link2_length_m");
-  p = {};
-  p.encoder2.counts_per_rev = 0;
-  expect_names(p, "counts_per_rev");
-  p = {};
+  NominalModel bad = Model();
+  bad.geometry.link2_length_m = -0.75;
+  expect_names(p, "link2_length_m", bad);
+  bad = Model();
+  bad.encoder2.counts_per_rev = 0;
+  expect_names(p, "counts_per_rev", bad);
   p.kp_y_per_s = std::nan("");
   expect_names(p, "kp_y_per_s");
   p = {};
-  p.period_s = 0.0;
-  expect_names(p, "period_s");
+  bad = Model();
+  bad.period_s = 0.0;
+  expect_names(p, "control_period_s", bad);
+  // a frequency the cycle cannot represent names both keys
+  bad = Model();
+  bad.period_s = 10.0;
+  expect_names(p, "follower.feedforward_inverse_rolloff_hz", bad);
+  expect_names(p, "control_period_s 10 s", bad);
   p = {};
   p.limits.max_speed2_rad_s = -1.0;
   expect_names(p, "max_speed2_rad_s");

@@ -15,7 +15,7 @@ using testing::IdealArm;
 constexpr double kDt = 0.0008;
 
 TEST(JointFeedback, MovesToAWorldTargetThroughEq2) {
-  JointFeedbackController ctl(JointFeedbackController::Params{});
+  JointFeedbackController ctl(JointFeedbackController::Params{}, NominalModel{});
   IdealArm arm;
   const Eigen::Vector2d target = arm.tip_W() + Eigen::Vector2d(-0.12, 0.09);  // 150 mm away
   double peak_speed = 0.0;
@@ -34,7 +34,7 @@ TEST(JointFeedback, MovesToAWorldTargetThroughEq2) {
 // With only the coarse encoder on joint 2 (512 counts) joint feedback can
 // only be as good as the count: the tool misses by up to L2 * pi / 512 = 4.6 mm.
 TEST(JointFeedback, CoarseEncoderMissesByWhatTheQuantisationPredicts) {
-  JointFeedbackController ctl(JointFeedbackController::Params{});
+  JointFeedbackController ctl(JointFeedbackController::Params{}, NominalModel{});
   const Encoder encoder(Encoder::Params{});
   IdealArm arm;
   const Eigen::Vector2d target = arm.tip_W() + Eigen::Vector2d(0.05, 0.05);
@@ -47,7 +47,7 @@ TEST(JointFeedback, CoarseEncoderMissesByWhatTheQuantisationPredicts) {
 }
 
 TEST(JointFeedback, HoldServoesTheJointsToTheirReference) {
-  JointFeedbackController ctl(JointFeedbackController::Params{});
+  JointFeedbackController ctl(JointFeedbackController::Params{}, NominalModel{});
   IdealArm arm;
   const Eigen::Vector2d q_ref = arm.q + Eigen::Vector2d(0.01, -0.02);
   for (int k = 0; k < 2000; ++k) arm.Step(ctl.Hold(q_ref, arm.q).qd_ref_rad_s, kDt);

@@ -154,14 +154,15 @@ TEST(PathProgram, BadConfigurationNamesTheKey) {
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: dwell, duration_s: -1}]", "segments[0].duration_s");
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: line, to_m: [1, 0]}]", "segments[0].speed_m_per_s");
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: line, to_m: [1, 0], speed: 1}]", "speed");
-  ExpectConfigError("start_m: [0, 0]\nsegments: [{type: spiral}]", "segments[0].type");
+  ExpectConfigError("start_m: [0, 0]\nsegments: [{type: spiral}]", "bad.yaml: segments[0]: type: unknown segment type 'spiral'");
+  ExpectConfigError("start_m: [0, 0]\nsegments: [{type: line}]", "segments[0]: to_m is required for type line");
   ExpectConfigError("start_m: [0, 0]\nmax_speed_m_per_s: 0.1\nsegments: [{type: line, to_m: [1, 0], speed_m_per_s: 1}]",
                     "segments[0].speed_m_per_s");
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: arc, center_m: [0, 0], sweep_deg: 90, speed_m_per_s: 1}]",
                     "segments[0].center_m");
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: dwell, duration_s: 1}]\ninterruptions: [{start_s: 2, end_s: 1}]",
                     "interruptions[0].end_s");
-  ExpectConfigError("start_m: [0, 0]\nsegments: []", "segments");
+  ExpectConfigError("start_m: [0, 0]\nsegments: []", "segments must be a non-empty list");
   ExpectConfigError("start_m: [0, 0]\nsegments: [{type: dwell, duration_s: 1, to_m: [1, 1]}]", "to_m");
 }
 

@@ -124,14 +124,14 @@ TEST(PaperExperiments, CoarseEncoderFallbackArrivesWithoutChatter) {
     const RunResult r = RunScenario(s);
     Arrival a;
     double previous = 0.0;
-    constexpr int kLost = static_cast<int>(control::SupervisorMode::kLost);
     for (const auto& row : r.samples) {
-      if (row.mode != kLost) continue;
-      if (row.t_s > 2.3) {  // the interruption ends at 2.6 s; the move ends ~2.0 s
+      if (row.mode != control::SupervisorMode::kLost) continue;
+      if (row.time_s > 2.3) {  // the interruption ends at 2.6 s; the move ends ~2.0 s
         a.worst_mm = std::max(a.worst_mm, 1e3 * std::hypot(row.tip_x_m - row.target_x_m, row.tip_y_m - row.target_y_m));
       }
-      if (previous * row.qd2_ref_rad_s < 0.0 && std::fabs(row.qd2_ref_rad_s - previous) > 0.01) ++a.reversals;
-      previous = row.qd2_ref_rad_s;
+      const double qd2_ref = row.qd2_motion_rad_s + row.qd2_dither_rad_s;  // what the drive gets
+      if (previous * qd2_ref < 0.0 && std::fabs(qd2_ref - previous) > 0.01) ++a.reversals;
+      previous = qd2_ref;
     }
     return a;
   };

@@ -65,29 +65,68 @@ TEST(Scenario, BadValuesAndFilesAreClearErrors) {
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"duration_s=1e9"}, {"duration_s", "log.decimate"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.kp_y_per_s=.nan"},
                     {"kp_y_per_s", "impulse_endpoint.yaml"});
-  // what the arm and the control period fix cannot be set a second time in the controller
+  // what the arm and the control period fix are not keys of the controller
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.follower.encoder2.counts_per_rev=4096"},
-                    {"follower.encoder2", "arm.joint2.encoder"});
+                    {"controller.follower", "unknown key 'encoder2'"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.joint.period_s=0.001"},
-                    {"joint.period_s", "control_period_s"});
+                    {"controller.joint", "unknown key 'period_s'"});
+  // a frequency the control cycle cannot represent names the period, not only the frequency
+  ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"control_period_s=10", "arm.step_s=0.0002"},
+                    {"control_period_s 10 s", "impulse_endpoint.yaml"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"arm.preset=koren2000"}, {"koren2000"});
   ExpectConfigError(kDir + "/impulse_endpoint.yaml", {"controller.mode=magic"}, {"controller.mode"});
   ExpectConfigError(WriteTemp("d.yaml", "name: [unclosed\n"), {}, {"d.yaml", "malformed"});
   EXPECT_THROW(LoadScenario(kDir + "/does_not_exist.yaml"), InputError);
-  // the blocks built only at run time are checked before it, naming the file
-  for (const std::string& bad : {std::string("detector.params.bogus=1"), std::string("sensor.camera.exposure_s=-1"),
-                                 std::string("guidance.manipulator.tau_s=-1")}) {
-    const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {bad});
-    try {
-      CheckScenarioBlocks(s);
-      ADD_FAILURE() << "no error for " << bad;
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("impulse_endpoint.yaml"), std::string::npos) << e.what();
-    }
+  // every block is checked at load, before any run, naming the file and the key
+  const std::pair<std::string, std::string> bad_blocks[] = {
+      {"detector.params.bogus=1", "bogus"},
+      {"sensor.camera.exposure_s=-1", "exposure_s"},
+      {"guidance.manipulator.tau_s=-1", "tau_s"},
+      {"guidance.program.segments.0.type=spiral", "unknown segment type 'spiral'"},
+      {"guidance.program.segments.0.centre_m=[0, 0]", "centre_m"},
+      {"control_period_s=0.0009", "whole number of arm.step_s"},
+  };
+  for (const auto& [bad, key] : bad_blocks) ExpectConfigError(kDir + "/impulse_endpoint.yaml", {bad}, {"impulse_endpoint.yaml", key});
+}
+
+// A sensor block of a type that is not chosen is an error, unless it was
+// inherited (from a base file, or from before a sensor.type override).
+TEST(Scenario, OnlyTheChosenSensorBlockIsKept) {
+  ExpectConfigError(kDir + "/impulse_endpoint_psd.yaml", {"sensor.camera.width_px=64"},
+                    {"sensor.camera", "given but sensor.type is 'psd'"});
+  const std::string own = WriteTemp("own_blocks.yaml", "base: " + kDir + "/impulse_endpoint.yaml\n"
+                                    "sensor: {type: psd, camera: {width_px: 64}}\n");
+  ExpectConfigError(own, {}, {"own_blocks.yaml", "sensor.camera"});
+  // inherited: the PSD scenario builds on the camera one; an override switches the type
+  EXPECT_EQ(LoadScenario(kDir + "/impulse_endpoint_psd.yaml").sensor.type, "psd");
+  const Scenario quad = LoadScenario(kDir + "/impulse_endpoint.yaml", {"sensor.type=quad-cell"});
+  EXPECT_EQ(quad.sensor.type, "quad-cell");
+  EXPECT_EQ(quad.detector_name(), "quad-cell");
+  const YAML::Node resolved = quad.Resolved();
+  EXPECT_FALSE(resolved["sensor"]["camera"]);
+  EXPECT_TRUE(resolved["sensor"]["quad_cell"]);
+}
+
+// One loader, one writer: config.yaml has every default of every block, and
+// reading it back and writing it again gives the same bytes.
+TEST(Scenario, ResolvedConfigHasEveryDefaultAndRoundTrips) {
+  for (const char* file : {"impulse_endpoint.yaml", "impulse_endpoint_psd.yaml", "circle.yaml", "load_joint.yaml"}) {
+    const Scenario s = LoadScenario(kDir + "/" + file);
+    YAML::Emitter first;
+    first << s.Resolved();
+    const std::string path = WriteTemp(std::string("resolved_") + file, std::string(first.c_str()) + "\n");
+    YAML::Emitter second;
+    second << LoadScenario(path).Resolved();
+    EXPECT_EQ(std::string(first.c_str()), std::string(second.c_str())) << file;
+    // defaults the file never states are written out
+    const YAML::Node r = s.Resolved();
+    EXPECT_TRUE(r["guidance"]["manipulator"]["max_angle_deg"]) << file;
+    EXPECT_TRUE(r["arm"]["link2"]) << file;
+    EXPECT_TRUE(r["controller"]["follower"]["kp_y_per_s"]) << file;
+    EXPECT_TRUE(r["guidance"]["program"]["segments"][0]["beam_on"]) << file;
+    const std::string sensor_block = s.sensor.type == "quad-cell" ? "quad_cell" : s.sensor.type;
+    EXPECT_TRUE(r["sensor"][sensor_block]) << file;
   }
-  // a control period that is not a whole number of physics steps
-  const Scenario s = LoadScenario(kDir + "/impulse_endpoint.yaml", {"control_period_s=0.0009"});
-  EXPECT_THROW(RunScenario(s), ConfigError);
 }
 
 // Same scenario, same seed: the same bytes in the time series.

@@ -1,0 +1,125 @@
+// Controller: the "decide" stage of the loop, one block that owns every law
+// and every estimate a real arm controller would hold.
+//
+// Endpoint mode (the paper's system, section 3):
+//   estimate  theta2 from the coarse joint-2 encoder, read between its edges
+//             (EncoderInterpolator) when theta2_interpolation is on;
+//             theta1 anchored at every fresh sighting (Theta1Estimator) and
+//             propagated with the joint-1 speed sent while the beam is lost;
+//   decide    the Supervisor picks the law: the tool-frame follower (Eq. 1)
+//             while tracking, the world-frame law toward the announced target
+//             (Eq. 2) while lost; a switch of law is bumpless (the new law
+//             starts from the motion that was sent; the supervisor fades the
+//             step out);
+//   drive     the follower's stiction dither is added once, after the blend,
+//             to what goes to the drives; it is never part of the motion.
+// Joint mode (the conventional baseline): fine encoders on both joints; the
+// joint law follows the program through Eq. (2) or holds the start angles.
+//
+// The controller sees only what the real one would: detector output, encoder
+// counts and the guidance system's announcements.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "beamguide/control/encoder.h"
+#include "beamguide/control/endpoint_follower.h"
+#include "beamguide/control/joint_feedback.h"
+#include "beamguide/control/nominal_model.h"
+#include "beamguide/control/supervisor.h"
+#include "beamguide/control/theta1_estimator.h"
+
+namespace beamguide::control {
+
+enum class ControlMode { kEndpoint, kJoint };
+enum class JointTask { kPath, kHold };
+
+class Controller {
+ public:
+  struct Params {
+    std::string mode = "endpoint";    // endpoint (Eq. 1 + supervisor) | joint (Eq. 2 on encoders)
+    std::string joint_task = "path";  // joint mode: path (follow the program) | hold (servo the start angles)
+    bool theta2_interpolation = true;  // endpoint mode: read the coarse encoder between its edges
+    EndpointFollower::Params follower;
+    JointFeedbackController::Params joint;
+    Supervisor::Params supervisor;
+
+    template <class V>
+    void VisitFields(V& v) {
+      v("mode", mode);
+      v("joint_task", joint_task);
+      v("theta2_interpolation", theta2_interpolation);
+      v.Child("follower", follower);
+      v.Child("joint", joint);
+      v.Child("supervisor", supervisor);
+    }
+    void Validate() const;  // also the blocks' own Validate()
+    ControlMode control_mode() const { return mode == "joint" ? ControlMode::kJoint : ControlMode::kEndpoint; }
+    JointTask task() const { return joint_task == "hold" ? JointTask::kHold : JointTask::kPath; }
+  };
+
+  // What the controller receives at one tick.
+  struct Input {
+    double time_s = 0.0;
+    bool detection_valid = false;  // the newest measurement found the spot
+    bool detection_fresh = false;  // ... and it is a new one
+    Eigen::Vector2d offset_T_m = Eigen::Vector2d::Zero();  // spot minus tool point (valid only)
+    std::int64_t encoder1_count = 0;  // joint mode only
+    std::int64_t encoder2_count = 0;
+    // the guidance system's announcements
+    Eigen::Vector2d beam_W_m = Eigen::Vector2d::Zero();   // where its beam lands now
+    Eigen::Vector2d path_p_W_m = Eigen::Vector2d::Zero();  // programmed spot
+    Eigen::Vector2d path_v_W_m_s = Eigen::Vector2d::Zero();
+    Eigen::Vector2d target_W_m = Eigen::Vector2d::Zero();  // the segment's final location
+  };
+
+  struct Output {
+    Eigen::Vector2d qd_motion_rad_s = Eigen::Vector2d::Zero();  // the active law's motion, blended
+    Eigen::Vector2d dither_rad_s = Eigen::Vector2d::Zero();     // the follower's stiction dither
+    SupervisorMode mode = SupervisorMode::kTracking;            // endpoint mode
+    double theta1_est_rad = 0.0;
+    double theta2_est_rad = 0.0;
+    // what goes to the drives
+    Eigen::Vector2d qd_ref_rad_s() const { return qd_motion_rad_s + dither_rad_s; }
+  };
+
+  Controller(const Params& params, const NominalModel& model);
+
+  // Starts at the arm's first encoder reading, with the beam on the sensor at
+  // the program's start point (theta1 from the inverse kinematics of it).
+  void Start(std::int64_t encoder1_count, std::int64_t encoder2_count, const Eigen::Vector2d& program_start_W);
+  // One tick in two stages: the joint-angle estimates, then the law.
+  void Estimate(const Input& in);
+  Output Decide(const Input& in);
+  Output Step(const Input& in) {
+    Estimate(in);
+    return Decide(in);
+  }
+
+  ControlMode mode() const { return mode_; }
+  const std::vector<SupervisorEvent>& events() const { return supervisor_.events(); }
+
+ private:
+  Output DecideEndpoint(const Input& in);
+  Output DecideJoint(const Input& in);
+
+  Params params_;
+  NominalModel model_;
+  ControlMode mode_;
+  EndpointFollower follower_;
+  JointFeedbackController joint_;
+  Supervisor supervisor_;
+  Theta1Estimator theta1_;
+  Encoder encoder1_, encoder2_;
+  EncoderInterpolator theta2_reader_;
+  ActiveLaw previous_law_;
+  Eigen::Vector2d q_hold_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d q_est_ = Eigen::Vector2d::Zero();  // this tick's estimate (theta1, theta2)
+  Eigen::Vector2d last_motion_ = Eigen::Vector2d::Zero();  // blended motion sent last tick
+  Eigen::Vector2d last_sent_ = Eigen::Vector2d::Zero();    // motion + dither sent last tick
+};
+
+}  // namespace beamguide::control
