@@ -36,28 +36,25 @@ PaperFacts CollectPaperFacts(const std::vector<PaperRun>& runs) {
   const Scenario& load = FindPaperRun(runs, PaperRunId::kLoadJoint).loaded;
   const Scenario& tolerance = FindPaperRun(runs, PaperRunId::kToleranceJoint).loaded;
   PaperFacts f;
-  f["first_mode_hz"] = Num(endpoint.arm.link2.first_mode_hz);
-  guidance::BeamManipulator::Params mirror;
-  LoadParams(endpoint.manipulator, endpoint.source + ": guidance.manipulator", mirror);
-  f["mirror_tau_s"] = Num(mirror.tau_s);
-  CameraRenderer::Params camera;
-  if (endpoint.sensor_type == "camera") LoadParams(endpoint.sensor_params, endpoint.source + ": sensor.camera", camera);
-  f["sensor"] = endpoint.sensor_type;
+  f["first_mode_hz"] = Num(endpoint.arm.plant.link2.first_mode_hz);
+  f["mirror_tau_s"] = Num(endpoint.guidance.manipulator.tau_s);
+  const CameraRenderer::Params& camera = endpoint.sensor.camera;
+  f["sensor"] = endpoint.sensor.type;
   f["camera_width_px"] = std::to_string(camera.camera.width_px);
   f["camera_height_px"] = std::to_string(camera.camera.height_px);
   f["frame_period_ms"] = Num(camera.frame_period_s * 1e3);
-  f["detector"] = endpoint.detector_name;
-  f["encoder2_counts"] = std::to_string(endpoint.arm.joint2.encoder.counts_per_rev);
+  f["detector"] = endpoint.detector_name();
+  f["encoder2_counts"] = std::to_string(endpoint.arm.plant.joint2.encoder.counts_per_rev);
   f["joint_encoder_counts"] =
-      OneOrBoth(joint.arm.joint1.encoder.counts_per_rev, joint.arm.joint2.encoder.counts_per_rev);
+      OneOrBoth(joint.arm.plant.joint1.encoder.counts_per_rev, joint.arm.plant.joint2.encoder.counts_per_rev);
   f["settle_band_mm"] = Num(joint.metrics.settle_band_m * 1e3);
-  f["notch_hz"] = Num(endpoint.follower.mode_hz);
-  f["notch_q"] = Num(endpoint.follower.bandpass_q);
-  f["dither_hz"] = Num(endpoint.follower.dither_hz);
+  f["notch_hz"] = Num(endpoint.controller.follower.mode_hz);
+  f["notch_q"] = Num(endpoint.controller.follower.bandpass_q);
+  f["dither_hz"] = Num(endpoint.controller.follower.dither_hz);
   f["load_n"] = Num(LoadForceN(load));
   f["link_error_mm"] =
-      OneOrBoth(tolerance.arm.geometry.link1_length_error_m * 1e3, tolerance.arm.geometry.link2_length_error_m * 1e3);
-  f["joint2_zero_deg"] = Num(tolerance.arm.geometry.joint2_zero_offset_rad * 180.0 / M_PI);
+      OneOrBoth(tolerance.arm.plant.geometry.link1_length_error_m * 1e3, tolerance.arm.plant.geometry.link2_length_error_m * 1e3);
+  f["joint2_zero_deg"] = Num(tolerance.arm.plant.geometry.joint2_zero_offset_rad * 180.0 / M_PI);
   return f;
 }
 

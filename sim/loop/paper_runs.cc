@@ -58,8 +58,7 @@ std::vector<PaperRun> PaperRuns(const std::string& dir, const std::vector<PaperR
     r.id = id;
     r.key = PaperRunKey(id);
     r.scenario = dir + "/" + PaperScenarioFile(id);
-    r.loaded = LoadScenario(r.scenario);
-    CheckScenarioBlocks(r.loaded);
+    r.loaded = LoadScenario(r.scenario);  // every block checked: errors surface before any run
     runs.push_back(std::move(r));
   }
   return runs;

@@ -19,8 +19,8 @@ RunResult MakeRun(int n, const std::function<void(double, double&, double&)>& f)
   RunResult r;
   for (int i = 0; i < n; ++i) {
     LoopSample row;
-    row.t_s = i / 1000.0;
-    f(row.t_s, row.true_x_m, row.true_y_m);
+    row.time_s = i / 1000.0;
+    f(row.time_s, row.true_x_m, row.true_y_m);
     r.samples.push_back(row);
   }
   return r;

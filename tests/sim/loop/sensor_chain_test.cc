@@ -83,13 +83,26 @@ std::vector<std::pair<double, std::int64_t>> Drive(SensorChain& chain, double dt
   return polled;
 }
 
+// The chain of sensor `type` with its block read from `params` (as a
+// scenario's sensor block), and its default detector.
+std::unique_ptr<SensorChain> MakeChain(const std::string& type, const YAML::Node& params, const Rng& rng,
+                                       const std::string& where = "t") {
+  SensorSetup sensor;
+  sensor.type = type;
+  if (type == "camera") LoadParams(params, where + ": sensor.camera", sensor.camera);
+  if (type == "psd") LoadParams(params, where + ": sensor.psd", sensor.psd);
+  DetectorSetup detector;
+  detector.name = type == "camera" ? "cog" : type;
+  return MakeSensorChain(sensor, detector, rng);
+}
+
 TEST(CameraChain, FrameAvailableExposurePlusReadoutAfterItsStart) {
   for (double latency_s : {0.3e-3, 2.0e-3}) {  // shorter and longer than a frame period
     const YAML::Node params = CameraParams(latency_s);
     CameraRenderer::Params cam;
     LoadParams(params, "t", cam);
     const CameraRenderer renderer(cam);
-    auto chain = MakeSensorChain("camera", params, "cog", YAML::Node(), Rng(7), "t");
+    auto chain = MakeChain("camera", params, Rng(7));
     const double dt = 1e-4;
     const auto polled = Drive(*chain, dt, 100);  // 10 ms
     for (const auto& [t, index] : polled) {
@@ -120,7 +133,7 @@ TEST(CameraChain, MeasurementCarriesTheFrameTimingAndMidExposureTruth) {
   CameraRenderer::Params cam;
   LoadParams(params, "t", cam);
   const CameraRenderer renderer(cam);
-  auto chain = MakeSensorChain("camera", params, "cog", YAML::Node(), Rng(7), "t");
+  auto chain = MakeChain("camera", params, Rng(7));
   const double dt = 1e-4;
   std::int64_t seen = -1;
   for (int k = 0; k <= 100; ++k) {  // from t = 0: frame 0's exposure starts there
@@ -151,7 +164,7 @@ TEST(CameraChain, MeasurementCarriesTheFrameTimingAndMidExposureTruth) {
 TEST(ElectrodeChain, SampleReadAtTheFirstStepEndingEachPeriod) {
   YAML::Node params;
   params["sample_period_s"] = 1e-3;  // the diode's keys sit in the sensor's map
-  auto chain = MakeSensorChain("psd", params, "psd", YAML::Node(), Rng(7), "t");
+  auto chain = MakeChain("psd", params, Rng(7));
   const double dt = 0.3e-3;  // does not divide the period
   std::vector<double> available;
   std::vector<double> mid;
@@ -181,11 +194,11 @@ TEST(ElectrodeChain, SampleReadAtTheFirstStepEndingEachPeriod) {
 }
 
 TEST(MakeSensorChain, UnknownTypeOrKeyIsConfigError) {
-  EXPECT_THROW(MakeSensorChain("lidar", YAML::Node(), "cog", YAML::Node(), Rng(1), "t"), ConfigError);
+  EXPECT_THROW(MakeChain("lidar", YAML::Node(), Rng(1)), ConfigError);
   YAML::Node bad;
   bad["exposure_time_s"] = 1e-3;
   try {
-    MakeSensorChain("camera", bad, "cog", YAML::Node(), Rng(1), "scn.yaml");
+    MakeChain("camera", bad, Rng(1), "scn.yaml");
     ADD_FAILURE() << "an unknown camera key was accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("scn.yaml: sensor.camera"), std::string::npos) << e.what();
