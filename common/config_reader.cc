@@ -64,6 +64,8 @@ void ApplyOverride(YAML::Node& root, const std::string& assignment) {
     if (k.empty()) throw ConfigError("--set " + assignment + ": empty key in path");
     keys.push_back(k);
   }
+  // getline drops a trailing empty key: "a.=1" is not "a=1"
+  if (path.back() == '.') throw ConfigError("--set " + assignment + ": empty key in path");
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   // a numeric key indexes into a list: disturbances.0.time_s
   auto index_of = [&](const YAML::Node& node, const std::string& key) -> long {
@@ -119,7 +121,9 @@ YAML::Node ParamsLoader::Find(const char* key) {
 }
 
 void ParamsLoader::Angle(const char* key_deg, double& field_rad) {
-  double deg = field_rad * 180.0 / kPi;
+  // a key not given keeps its default exactly (no rad -> deg -> rad round trip)
+  if (!Find(key_deg)) return;
+  double deg = 0.0;
   (*this)(key_deg, deg);
   field_rad = deg * kPi / 180.0;
 }

@@ -138,7 +138,7 @@ class ClosedLoop {
       result.events.push_back({e.time_s, "mode",
                                std::string(control::ToString(e.from)) + " -> " + control::ToString(e.to) + ": " +
                                    e.reason,
-                               static_cast<int>(e.from), static_cast<int>(e.to)});
+                               e.from, e.to});
     }
     std::stable_sort(result.events.begin(), result.events.end(),
                      [](const LoopEvent& a, const LoopEvent& b) { return a.time_s < b.time_s; });

@@ -61,8 +61,9 @@ struct LoopEvent {
   double time_s = 0.0;
   std::string kind;    // mode switch, disturbance, ...
   std::string detail;
-  int from_mode = -1;  // kind "mode": the control::SupervisorMode values of the switch
-  int to_mode = -1;
+  // kind "mode": the switch
+  control::SupervisorMode from_mode = control::SupervisorMode::kTracking;
+  control::SupervisorMode to_mode = control::SupervisorMode::kTracking;
 };
 
 struct LoopTiming {

@@ -49,16 +49,15 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
       p.constant_window_s[0] >= 0.0 ? MeanOver(t, ey, p.constant_window_s[0], p.constant_window_s[1]) * 1e3 : kNaN;
   m.final_error_mm = en.back() * 1e3;
   // losses and re-acquisitions, from the mode switches
-  constexpr int kTracking = static_cast<int>(control::SupervisorMode::kTracking);
-  constexpr int kLost = static_cast<int>(control::SupervisorMode::kLost);
+  using control::SupervisorMode;
   for (const auto& e : r.events) {
     if (e.kind != "mode") continue;
-    if (e.from_mode == kTracking && e.to_mode == kLost) {
+    if (e.from_mode == SupervisorMode::kTracking && e.to_mode == SupervisorMode::kLost) {
       ++m.losses;
       if (m.lost_at_s < 0.0) m.lost_at_s = e.time_s;
       m.reacquired = false;
     }
-    if (e.to_mode == kTracking) {
+    if (e.to_mode == SupervisorMode::kTracking) {
       m.reacquired = true;
       if (m.lost_at_s >= 0.0 && m.reacquired_at_s < 0.0) m.reacquired_at_s = e.time_s;
     }

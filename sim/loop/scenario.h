@@ -14,8 +14,8 @@
 //     type: camera                  # camera | psd | quad-cell
 //     camera: {...}  psd: {...}  quad_cell: {...}   (sim/optics renderer params; only
 //                                   # the chosen type's block: see LoadScenario on `base:`)
-//   detector: {name: cog, params: {...}}            # vision detector (camera only; a psd
-//                                                   # or quad-cell sensor has its own)
+//   detector: {name: cog, params: {...}}            # the name picks a camera detector (a psd or
+//                                                   # quad-cell sensor has its own); params reach either
 //   controller:
 //     mode: endpoint                # endpoint (Eq. 1 + supervisor) | joint (Eq. 2, encoders)
 //     joint_task: path              # joint mode: path (follow the program) | hold (servo the start angles)

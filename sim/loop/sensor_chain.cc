@@ -37,7 +37,7 @@ class CameraChain : public SensorChain {
   DetectorGeometry geometry() const override { return renderer_.geometry(); }
 
   void OnPhysicsStep(double t_s, double /*dt_s*/, const BeamHit& hit) override {
-    // the hit at the physics step nearest the exposure start
+    // the hit at the first physics step at or after the exposure start
     if (!have_start_ && t_s >= next_.start_s - 1e-12) {
       start_hit_ = hit;
       have_start_ = true;

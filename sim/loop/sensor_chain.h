@@ -1,8 +1,10 @@
 // The end-effector sensor as the controller experiences it: the optics
 // render frames (or PSD / quad-cell samples) from the true beam hits, a
-// detector measures them, and each measurement becomes available only after
-// its exposure and readout latency. The controller polls for the newest
-// finished measurement at each control tick.
+// detector measures them, and each measurement becomes available when it is
+// finished: a camera frame after its exposure and readout latency, a PSD or
+// quad-cell sample at the physics step that reads it (its front end
+// integrates over the sample period; no further latency). The controller
+// polls for the newest available measurement at each control tick.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

@@ -157,13 +157,12 @@ TEST(LoadParams, AnglesAreDegreesInFilesAndRadiansInside) {
   EXPECT_EQ(p.angle_rad, -M_PI);
   LoadParams(YAML::Load("angle_deg: 0.006"), "t", p);
   EXPECT_NEAR(p.angle_rad, 0.006 * M_PI / 180.0, 1e-20);
-  // an angle not given keeps its default, up to the one rounding of the
-  // rad -> deg -> rad trip ParamsLoader::Angle makes even for an absent key
-  // (0.3 rad comes back 1 ulp low; 0.1 rad exactly)
+  // an angle not given keeps its default exactly (0.3 rad would come back
+  // 1 ulp low through a rad -> deg -> rad trip)
   OuterParams q;
   q.angle_rad = 0.3;
   LoadParams(YAML::Load("length_m: 1"), "t", q);
-  EXPECT_LE(std::fabs(q.angle_rad - 0.3), 0.3 * std::numeric_limits<double>::epsilon());
+  EXPECT_EQ(q.angle_rad, 0.3);
 }
 
 TEST(LoadYamlFile, MissingFileIsInputErrorMalformedIsConfigErrorWithLine) {
@@ -214,7 +213,7 @@ TEST(ApplyOverride, CreatesMapsAndParsesTheValueAsYaml) {
 
 TEST(ApplyOverride, MalformedAssignmentsAreConfigErrors) {
   YAML::Node root = YAML::Load("a: 1\nlist: [1, 2]\n");
-  for (const char* bad : {"a", "=1", "a..b=1", ".a=1", "x=[1, 2", "a.b=1", "list.2=5", "list.-1=5",
+  for (const char* bad : {"a", "=1", "a..b=1", ".a=1", "a.=1", "x=[1, 2", "a.b=1", "list.2=5", "list.-1=5",
                           "list.x=5", "list.1x=5"}) {
     YAML::Node copy = YAML::Clone(root);
     try {

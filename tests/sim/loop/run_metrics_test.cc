@@ -101,8 +101,8 @@ LoopEvent Mode(double t, control::SupervisorMode from, control::SupervisorMode t
   LoopEvent e;
   e.time_s = t;
   e.kind = "mode";
-  e.from_mode = static_cast<int>(from);
-  e.to_mode = static_cast<int>(to);
+  e.from_mode = from;
+  e.to_mode = to;
   return e;
 }
 
