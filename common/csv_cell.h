@@ -4,9 +4,20 @@
 // (data/csv.h) undo the quoting.
 #pragma once
 
+#include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace beamguide {
+
+// A number cell of a run's CSV files: 9 significant digits, "nan" for any
+// non-finite value.
+inline std::string CsvNumber(double x) {
+  if (!std::isfinite(x)) return "nan";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
 
 inline bool CsvCellNeedsQuotes(const std::string& cell) { return cell.find_first_of(",\"\r\n") != std::string::npos; }
 

@@ -39,6 +39,17 @@ inline std::string FormatValue(double value) {
   return buf;
 }
 
+// Runs `check`; a ConfigError it throws gets `prefix` (a file, a key path)
+// in front of its message.
+template <class F>
+void WithKeyPrefix(const std::string& prefix, F&& check) {
+  try {
+    check();
+  } catch (const ConfigError& e) {
+    throw ConfigError(prefix + e.what());
+  }
+}
+
 // Validation helpers for Params::Validate(): each throws ConfigError naming `key`.
 inline void RequireFinite(double value, const std::string& key) {
   if (!std::isfinite(value)) throw ConfigError(key + " must be finite (got " + FormatValue(value) + ")");

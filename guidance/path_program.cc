@@ -90,16 +90,6 @@ Eigen::Vector2d ToVec(const std::array<double, 2>& a, const std::string& key) {
   return {a[0], a[1]};
 }
 
-// throws a ConfigError whose message is prefixed with `prefix` (file and key path)
-template <class F>
-void WithPrefix(const std::string& prefix, F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    throw ConfigError(prefix + e.what());
-  }
-}
-
 }  // namespace
 
 const char* ToString(SegmentType type) {
@@ -367,18 +357,18 @@ void PathProgram::Params::Validate() const {
   RequireNonNegative(max_accel_m_per_s2, "max_accel_m_per_s2");
   if (segments.empty()) throw ConfigError("segments must be a non-empty list");
   for (std::size_t i = 0; i < segments.size(); ++i) {
-    WithPrefix("segments[" + std::to_string(i) + "].", [&] { segments[i].Validate(); });
+    WithKeyPrefix("segments[" + std::to_string(i) + "].", [&] { segments[i].Validate(); });
   }
   for (std::size_t i = 0; i < interruptions.size(); ++i) {
-    WithPrefix("interruptions[" + std::to_string(i) + "]: ", [&] { interruptions[i].Validate(); });
+    WithKeyPrefix("interruptions[" + std::to_string(i) + "]: ", [&] { interruptions[i].Validate(); });
   }
 }
 
 PathProgram PathProgram::FromParams(const Params& spec, const std::string& where) {
   const std::string pre = where + ": ";
-  WithPrefix(pre, [&] { spec.Validate(); });
+  WithKeyPrefix(pre, [&] { spec.Validate(); });
   std::optional<PathProgram> prog;
-  WithPrefix(pre, [&] {
+  WithKeyPrefix(pre, [&] {
     prog.emplace(ToVec(spec.start_m, "start_m"), spec.max_speed_m_per_s, spec.max_accel_m_per_s2);
     for (const SegmentParams& s : spec.segments) {
       if (s.type == "move_to") {

@@ -18,22 +18,11 @@
 
 namespace beamguide::sim {
 
-namespace {
-
-std::string Num(double x) {
-  if (!std::isfinite(x)) return "nan";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
-
-}  // namespace
-
 std::string EventsCsv(const RunResult& r) {
   std::ostringstream out;
   out << "time_s,kind,detail\n";
   // the detail is free text, always quoted
-  for (const auto& e : r.events) out << Num(e.time_s) << ',' << CsvCell(e.kind) << ',' << QuotedCsvCell(e.detail) << '\n';
+  for (const auto& e : r.events) out << CsvNumber(e.time_s) << ',' << CsvCell(e.kind) << ',' << QuotedCsvCell(e.detail) << '\n';
   return out.str();
 }
 

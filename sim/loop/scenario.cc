@@ -50,24 +50,11 @@ control::NominalModel Scenario::NominalModel() const {
   return m;
 }
 
-namespace {
-
-// `check` with the message prefixed by `prefix`.
-template <class F>
-void Named(const std::string& prefix, F&& check) {
-  try {
-    check();
-  } catch (const ConfigError& e) {
-    throw ConfigError(prefix + e.what());
-  }
-}
-
-}  // namespace
 
 void Scenario::Validate() const {
   RequirePositive(duration_s, "duration_s");
   RequirePositive(control_period_s, "control_period_s");
-  Named("arm: ", [&] { arm.plant.Validate(); });
+  WithKeyPrefix("arm: ", [&] { arm.plant.Validate(); });
   // the plant integrates a whole number of its fixed steps per control tick
   const double h = arm.plant.step_s;
   const double steps = std::round(control_period_s / h);
@@ -75,21 +62,21 @@ void Scenario::Validate() const {
     throw ConfigError("control_period_s (" + FormatValue(control_period_s) + " s) must be a whole number of arm.step_s (" +
                       FormatValue(h) + " s)");
   }
-  Named("guidance.manipulator: ", [&] { guidance.manipulator.Validate(); });
+  WithKeyPrefix("guidance.manipulator: ", [&] { guidance.manipulator.Validate(); });
   // the program's segments against its limits; the true start is known only
   // at run time (start_at_tip), any start checks the rest
   guidance::PathProgram::Params program = guidance.program;
   if (guidance.start_at_tip) program.start_m = {0.0, 0.0};
   (void)guidance::PathProgram::FromParams(program, "guidance.program");
-  Named("", [&] { sensor.Validate(); });
-  Named("", [&] { CheckDetector(sensor, detector); });
-  Named("", [&] { controller.Validate(); });
-  Named("controller.", [&] { controller.follower.ValidateFor(control_period_s); });
+  WithKeyPrefix("", [&] { sensor.Validate(); });
+  WithKeyPrefix("", [&] { CheckDetector(sensor, detector); });
+  WithKeyPrefix("", [&] { controller.Validate(); });
+  WithKeyPrefix("controller.", [&] { controller.follower.ValidateFor(control_period_s); });
   if (controller.control_mode() == control::ControlMode::kJoint && !arm.plant.joint1.encoder_enabled) {
     throw ConfigError("controller.mode joint needs arm.joint1.encoder_enabled: true");
   }
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
-    Named("disturbances[" + std::to_string(i) + "]: ", [&] { disturbances[i].Validate(); });
+    WithKeyPrefix("disturbances[" + std::to_string(i) + "]: ", [&] { disturbances[i].Validate(); });
   }
   // the plant takes one force function, in one frame
   std::string force_frame;
