@@ -23,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/bench_outputs.h"
 #include "apps/command.h"
 #include "apps/plots.h"
 #include "apps/detector_names.h"
@@ -62,35 +63,6 @@ struct BenchArgs {
   bool exact_crlb = false;
 };
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json BenchJson(const std::vector<data::BenchResult>& results, const nlohmann::json& meta) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& r : results) {
-    nlohmann::json cond = nlohmann::json::object();
-    cond["id"] = r.condition.id;
-    for (const auto& [k, v] : r.condition.values) cond[k] = v;
-    for (const char* key : {"spot_sigma_px", "signal_e", "background_e_per_px", "read_noise_e"}) {
-      if (!cond.contains(key)) cond[key] = nullptr;
-    }
-    list.push_back({{"detector", r.detector},
-                    {"condition", cond},
-                    {"frames", r.frames},
-                    {"bias_u_px", Num(r.bias_u_px)},
-                    {"bias_v_px", Num(r.bias_v_px)},
-                    {"rmse_px", Num(r.rmse_px)},
-                    {"crlb_px", Num(r.crlb_px)},
-                    {"rmse_over_crlb", Num(r.rmse_over_crlb)},
-                    {"detection_rate", r.detection_rate},
-                    {"false_detections", r.false_detections < 0 ? nlohmann::json(nullptr) : nlohmann::json(r.false_detections)},
-                    {"us_per_frame", r.us_per_frame},
-                    {"us_per_frame_median", r.us_per_frame_median}});
-  }
-  nlohmann::json j = meta;
-  j["results"] = list;
-  return j;
-}
-
 // --detector-config: a map from detector names to maps of their keys.
 YAML::Node DetectorConfigOption(const std::string& value) {
   const YAML::Node config = YamlMapOption(value, "--detector-config", "bench");
@@ -114,12 +86,12 @@ nlohmann::json AgreementJson(const std::vector<data::AgreementResult>& rows, con
                     {"frames", r.frames},
                     {"detection_rate", r.detection_rate},
                     {"compared", r.compared},
-                    {"median_distance_px", Num(r.median_distance_px)},
-                    {"max_distance_px", Num(r.max_distance_px)},
-                    {"median_distance_d4sigma", Num(r.median_distance_d4sigma)},
-                    {"max_distance_d4sigma", Num(r.max_distance_d4sigma)},
+                    {"median_distance_px", JsonNumber(r.median_distance_px)},
+                    {"max_distance_px", JsonNumber(r.max_distance_px)},
+                    {"median_distance_d4sigma", JsonNumber(r.median_distance_d4sigma)},
+                    {"max_distance_d4sigma", JsonNumber(r.max_distance_d4sigma)},
                     {"repeatable", r.repeatable},
-                    {"repeat_max_diff_px", Num(r.repeat_max_diff_px)},
+                    {"repeat_max_diff_px", JsonNumber(r.repeat_max_diff_px)},
                     {"us_per_frame", r.us_per_frame},
                     {"us_per_frame_median", r.us_per_frame_median}});
   }
@@ -215,10 +187,8 @@ int RunBenchCommand(const BenchArgs& args) {
   }
 
   // outputs
-  std::error_code ec;
-  fs::create_directories(args.out, ec);
-  if (ec) throw InputError(args.out + ": cannot create folder: " + ec.message());
   const fs::path out(args.out);
+  CreateOutputFolder(out);
   nlohmann::json meta = {{"source", source},
                          {"detectors", detectors},
                          {"threads", threads},
@@ -245,19 +215,7 @@ int RunBenchCommand(const BenchArgs& args) {
     markdown += "\nWithout truth: distance to the " + agree.reference + " centre (px, and / its D4sigma), " +
                 "repeatability (each frame twice, fresh detectors)\n\n" + table;
   }
-  WriteFileAtomic((out / "bench.md").string(), "# beamguide bench: " + source + "\n\n" + markdown);
-  WriteFileAtomic((out / "bench.csv").string(), data::BenchTable(results, false));
-  WriteFileAtomic((out / "bench.json").string(), j.dump(2) + "\n");
-  std::string errors = "detector,condition,err_u_px,err_v_px\n", timings = "detector,condition,us\n";
-  for (const auto& r : results) {
-    for (std::size_t i = 0; i < r.err_u_px.size(); ++i) {
-      errors += CsvCell(r.detector) + "," + CsvCell(r.condition.id) + "," + data::FormatDouble(r.err_u_px[i]) + "," +
-                data::FormatDouble(r.err_v_px[i]) + "\n";
-    }
-    for (float us : r.us) timings += CsvCell(r.detector) + "," + CsvCell(r.condition.id) + "," + data::FormatDouble(us) + "\n";
-  }
-  WriteFileAtomic((out / "errors.csv").string(), errors);
-  WriteFileAtomic((out / "timings.csv").string(), timings);
+  WriteBenchFolder(out, results, "beamguide bench: " + source, markdown, j);
 
   // plots (a missing matplotlib is a warning, not a failure)
   if (!args.no_plots) {

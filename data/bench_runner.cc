@@ -85,11 +85,12 @@ Bounds GroupBounds(const DatasetManifest& m, const Group& g, bool exact) {
   return b;
 }
 
-BenchResult RunTask(const std::string& detector_name, const Group& group, const Bounds& bounds,
-                    const DatasetManifest& m, const vision::CameraModel& camera, const BenchOptions& options) {
-  auto detector = vision::MakeSpotDetector(
-      detector_name, BenchDetectorConfig(detector_name, m, group.condition, options.detector_config), camera);
-  detector->Reset();
+// The statistics of one group from each frame's answer (`us` per frame, or
+// empty when the answers were not timed here): what bench reports for a
+// built-in detector and score for answers made elsewhere.
+BenchResult Summarise(const std::string& detector_name, const Group& group, const Bounds& bounds,
+                      const std::vector<vision::SpotMeasurement>& answers, const std::vector<double>& us,
+                      bool keep_errors) {
   BenchResult r;
   r.detector = detector_name;
   r.condition = group.condition;
@@ -99,16 +100,15 @@ BenchResult RunTask(const std::string& detector_name, const Group& group, const 
   std::int64_t found = 0;
   for (std::size_t i = 0; i < group.frames.size(); ++i) {
     const FrameRecord* f = group.frames[i];
-    const auto a = std::chrono::steady_clock::now();
-    const vision::SpotMeasurement meas = detector->Detect(f->frame);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count();
-    total_us += us;
+    const vision::SpotMeasurement& meas = answers[i];
+    const double frame_us = us.empty() ? 0.0 : us[i];
+    total_us += frame_us;
     found += meas.found() ? 1 : 0;
-    if (options.keep_errors) r.us.push_back(static_cast<float>(us));
+    if (keep_errors && !us.empty()) r.us.push_back(static_cast<float>(frame_us));
     if (!f->has_truth) continue;
     r.has_truth = true;
-    stats.Add(meas, f->truth, us, bounds.sd_u[i], bounds.sd_v[i]);
-    if (meas.found() && f->truth.beam_on && f->truth.on_active_area && options.keep_errors) {
+    stats.Add(meas, f->truth, frame_us, bounds.sd_u[i], bounds.sd_v[i]);
+    if (meas.found() && f->truth.beam_on && f->truth.on_active_area && keep_errors) {
       r.err_u_px.push_back(static_cast<float>(meas.u_px - f->truth.u_px));
       r.err_v_px.push_back(static_cast<float>(meas.v_px - f->truth.v_px));
     }
@@ -136,6 +136,10 @@ BenchResult RunTask(const std::string& detector_name, const Group& group, const 
   } else {
     r.detection_rate = r.frames ? static_cast<double>(found) / static_cast<double>(r.frames) : 0.0;
   }
+  if (us.empty()) {
+    r.us_per_frame = r.us_per_frame_median = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
   r.us_per_frame = r.frames ? total_us / static_cast<double>(r.frames) : 0.0;
   if (!r.us.empty()) {
     std::vector<float> sorted = r.us;
@@ -143,6 +147,23 @@ BenchResult RunTask(const std::string& detector_name, const Group& group, const 
     r.us_per_frame_median = sorted[sorted.size() / 2];
   }
   return r;
+}
+
+BenchResult RunTask(const std::string& detector_name, const Group& group, const Bounds& bounds,
+                    const DatasetManifest& m, const vision::CameraModel& camera, const BenchOptions& options) {
+  auto detector = vision::MakeSpotDetector(
+      detector_name, BenchDetectorConfig(detector_name, m, group.condition, options.detector_config), camera);
+  detector->Reset();
+  std::vector<vision::SpotMeasurement> answers;
+  std::vector<double> us;
+  answers.reserve(group.frames.size());
+  us.reserve(group.frames.size());
+  for (const FrameRecord* f : group.frames) {
+    const auto a = std::chrono::steady_clock::now();
+    answers.push_back(detector->Detect(f->frame));
+    us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
+  }
+  return Summarise(detector_name, group, bounds, answers, us, options.keep_errors);
 }
 
 }  // namespace
@@ -215,6 +236,26 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
     }
   }
   return ordered;
+}
+
+std::vector<BenchResult> ScoreAnswers(const std::string& detector, const DatasetManifest& manifest,
+                                      const std::vector<FrameRecord>& frames,
+                                      const std::vector<vision::SpotMeasurement>& answers,
+                                      const BenchOptions& options) {
+  if (answers.size() != frames.size()) {
+    throw ConfigError("ScoreAnswers: " + std::to_string(answers.size()) + " answers for " +
+                      std::to_string(frames.size()) + " frames");
+  }
+  const std::vector<Group> groups = GroupFrames(manifest, frames);
+  std::vector<BenchResult> results(groups.size());
+  RunTasks(groups.size(), options.threads, [&](std::size_t g) {
+    const Bounds bounds = GroupBounds(manifest, groups[g], options.exact_crlb);
+    std::vector<vision::SpotMeasurement> mine;
+    mine.reserve(groups[g].frames.size());
+    for (const FrameRecord* f : groups[g].frames) mine.push_back(answers[static_cast<std::size_t>(f - frames.data())]);
+    results[g] = Summarise(detector, groups[g], bounds, mine, {}, options.keep_errors);
+  });
+  return results;
 }
 
 std::string BenchTable(const std::vector<BenchResult>& results, bool markdown) {

@@ -33,6 +33,7 @@
 
 #include "beamguide/data/dataset.h"
 #include "beamguide/data/frame_source.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::data {
 
@@ -58,7 +59,7 @@ struct BenchResult {
   double rmse_over_crlb = std::numeric_limits<double>::quiet_NaN();
   double detection_rate = 0.0;   // found / frames with the spot on the sensor (all frames without truth)
   std::int64_t false_detections = -1;  // found without a spot or on a wrong spot; -1 without truth
-  double us_per_frame = 0.0;     // mean Detect() wall time per frame
+  double us_per_frame = 0.0;     // mean Detect() wall time per frame (NaN: not timed here)
   double us_per_frame_median = 0.0;  // its median (robust to preemption on a shared machine)
   std::vector<float> err_u_px, err_v_px;  // measured - true, found frames with truth
   std::vector<float> us;                  // per-frame Detect() time
@@ -85,6 +86,15 @@ YAML::Node BenchDetectorConfig(const std::string& detector, const DatasetManifes
 // Runs the benchmark. Throws ConfigError for an unknown detector or key.
 std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::vector<FrameRecord>& frames,
                                   const BenchOptions& options);
+
+// Scores answers made elsewhere (`answers[i]` is the answer for `frames[i]`)
+// exactly as RunBench scores a built-in detector: the same groups, bounds and
+// statistics, one result per condition named `detector`. The answers were not
+// timed here: us_per_frame and its median are NaN and `us` is empty.
+std::vector<BenchResult> ScoreAnswers(const std::string& detector, const DatasetManifest& manifest,
+                                      const std::vector<FrameRecord>& frames,
+                                      const std::vector<vision::SpotMeasurement>& answers,
+                                      const BenchOptions& options);
 
 // Table with one row per result: detector, condition id and values, frames,
 // bias_u_px, bias_v_px, rmse_px, crlb_px, rmse_over_crlb, detection_rate,
