@@ -5,6 +5,8 @@
 // conditions render in parallel (--threads), each from its own random streams,
 // and are written in order: the dataset's bytes do not depend on the thread count.
 // --format png (default: one PNG per frame, for any tool) or raw (frames.raw).
+// --preset benchmark-v1 records a frozen benchmark (apps/benchmark_preset.h)
+// and prints its SHA-256 beside the published one.
 //
 // Scenario file (every key optional; unknown keys are errors):
 //   seed: 1
@@ -27,11 +29,13 @@
 #include <condition_variable>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
 
+#include "apps/benchmark_preset.h"
 #include "apps/command.h"
 #include "apps/option_checks.h"
 #include "apps/threads_option.h"
@@ -39,6 +43,7 @@
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
+#include "beamguide/common/sha256.h"
 #include "beamguide/common/threads.h"
 #include "beamguide/data/dataset_writer.h"
 #include "beamguide/sim/optics/camera_renderer.h"
@@ -331,14 +336,48 @@ struct RecordArgs {
   bool overwrite = false;
   int png_compression = 1;
   std::string format = "png";
+  std::string preset;
 };
 
+// The checksum of a recorded preset, and whether it is the published one.
+void PrintPresetChecksum(const BenchmarkPreset& preset, const std::string& folder) {
+  Sha256 sha;
+  std::uintmax_t bytes = 0;
+  for (const auto& name : BenchmarkChecksumFiles()) {
+    const std::string path = (std::filesystem::path(folder) / name).string();
+    sha.UpdateFile(path);
+    bytes += std::filesystem::file_size(path);
+  }
+  const std::string hex = sha.HexDigest();
+  std::cout << "record: " << preset.name << " sha256 " << hex << " (" << bytes << " bytes: manifest.yaml, frames.csv, "
+            << "frames.raw in that order)\n";
+  if (hex == preset.sha256) {
+    std::cout << "record: this is the published " << preset.name << " checksum: scores on it are comparable\n";
+  } else {
+    std::cerr << "record: warning: the published " << preset.name << " checksum is " << preset.sha256
+              << ": this machine rendered other bytes, so its scores are not comparable with published ones\n";
+  }
+}
+
 int RunRecord(const RecordArgs& args) {
-  const YAML::Node scenario = args.scenario.empty() ? StandardSweep() : LoadYamlFile(args.scenario);
-  const std::string where = args.scenario.empty() ? "standard sweep" : args.scenario;
+  const BenchmarkPreset* preset = args.preset.empty() ? nullptr : &FindBenchmarkPreset(args.preset);
+  YAML::Node scenario = args.scenario.empty() ? StandardSweep() : LoadYamlFile(args.scenario);
+  std::string where = args.scenario.empty() ? "standard sweep" : args.scenario;
+  if (preset) {
+    scenario = YAML::Load(preset->scenario_yaml);
+    where = "preset " + preset->name;
+  }
   const Sweep sweep(scenario, where, args.seed, args.frames);
   data::DatasetManifest m = sweep.manifest();
   m.frame_storage = data::ParseFrameStorage(args.format, "record --format");
+  if (preset) {
+    // the same bytes on every machine and day: raw frames (PNG bytes depend on
+    // the zlib build), and no creation time or tool version in the manifest
+    m.frame_storage = data::FrameStorage::kRaw;
+    m.provenance.erase("created_utc");
+    m.provenance.erase("version");
+    m.provenance["preset"] = preset->name;
+  }
   data::DatasetWriter::Params wp;
   wp.overwrite = args.overwrite;
   wp.png_compression = args.png_compression;
@@ -362,19 +401,26 @@ int RunRecord(const RecordArgs& args) {
   std::cerr << std::string(40, ' ') << "\r";
   std::cout << "record: " << n << " frames in " << args.out << " (" << data::ToString(m.frame_storage) << ", " << s
             << " s)\n";
+  if (preset) PrintPresetChecksum(*preset, args.out);
   return 0;
 }
 
 const CommandRegistrar kRecord(
     "record", "Render a synthetic dataset (a sweep of spot, signal, background, noise, blur)", [](CLI::App& sub) {
       auto args = std::make_shared<RecordArgs>();
-      sub.add_option("--scenario", args->scenario, "sweep scenario YAML (default: the standard sweep)");
+      auto* scenario = sub.add_option("--scenario", args->scenario, "sweep scenario YAML (default: the standard sweep)");
       sub.add_option("--out", args->out, "dataset folder to create")->required();
-      sub.add_option("--seed", args->seed, "override the scenario's seed");
-      const auto* frames = sub.add_option("--frames", args->frames, "override frames_per_condition");
-      sub.add_option("--threads", args->threads, "render threads (default: all cores); same bytes for any count");
-      sub.add_option("--format", args->format, "frame storage: png (one file per frame) or raw (frames.raw)")
+      auto* seed = sub.add_option("--seed", args->seed, "override the scenario's seed");
+      auto* frames = sub.add_option("--frames", args->frames, "override frames_per_condition");
+      auto* format = sub.add_option("--format", args->format, "frame storage: png (one file per frame) or raw (frames.raw)")
           ->capture_default_str();
+      sub.add_option("--preset", args->preset,
+                     "a frozen benchmark (benchmark-v1): fixed sweep, raw frames, prints its sha256")
+          ->excludes(scenario)
+          ->excludes(seed)
+          ->excludes(frames)
+          ->excludes(format);
+      sub.add_option("--threads", args->threads, "render threads (default: all cores); same bytes for any count");
       sub.add_option("--png-compression", args->png_compression, "PNG level 0..9")->capture_default_str();
       sub.add_flag("--overwrite", args->overwrite, "replace an existing dataset in --out");
       return [args, frames]() {

@@ -22,6 +22,7 @@
 #include "beamguide/data/dataset_writer.h"
 #include "beamguide/data/frame_source.h"
 #include "beamguide/sim/optics/camera_renderer.h"
+#include "tests/data/cli_run.h"
 #include "tests/data/test_frames.h"
 #include "beamguide/vision/accuracy_stats.h"
 #include "beamguide/vision/spot_detector.h"
@@ -35,28 +36,8 @@ using testing::ReadText;
 using testing::WriteText;
 
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-// runs `beamguide ARGS` and returns its exit code, stdout and stderr
-// ctest runs each test in its own process, two at a time: the capture files
-// carry the process id so that concurrent tests never share one.
-Result Cli(const std::string& args) {
-  static int n = 0;
-  const fs::path tmp = fs::temp_directory_path() / ("beamguide_data_cli_" + std::to_string(::getpid()));
-  fs::create_directories(tmp);
-  const std::string o = (tmp / ("out" + std::to_string(++n))).string();
-  const std::string e = o + ".err";
-  const std::string cmd = std::string("'") + BEAMGUIDE_CLI + "' " + args + " >'" + o + "' 2>'" + e + "'";
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadText(o);
-  r.err = ReadText(e);
-  return r;
-}
+using testing::Cli;
+using testing::Result;
 
 const char* kSmallSweep =
     "seed: 4\n"
