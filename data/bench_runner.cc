@@ -241,19 +241,24 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
 std::vector<BenchResult> ScoreAnswers(const std::string& detector, const DatasetManifest& manifest,
                                       const std::vector<FrameRecord>& frames,
                                       const std::vector<vision::SpotMeasurement>& answers,
-                                      const BenchOptions& options) {
-  if (answers.size() != frames.size()) {
-    throw ConfigError("ScoreAnswers: " + std::to_string(answers.size()) + " answers for " +
-                      std::to_string(frames.size()) + " frames");
+                                      const BenchOptions& options, const std::vector<double>& us) {
+  if (answers.size() != frames.size() || (!us.empty() && us.size() != frames.size())) {
+    throw ConfigError("ScoreAnswers: " + std::to_string(answers.size()) + " answers and " +
+                      std::to_string(us.size()) + " timings for " + std::to_string(frames.size()) + " frames");
   }
   const std::vector<Group> groups = GroupFrames(manifest, frames);
   std::vector<BenchResult> results(groups.size());
   RunTasks(groups.size(), options.threads, [&](std::size_t g) {
     const Bounds bounds = GroupBounds(manifest, groups[g], options.exact_crlb);
     std::vector<vision::SpotMeasurement> mine;
+    std::vector<double> mine_us;
     mine.reserve(groups[g].frames.size());
-    for (const FrameRecord* f : groups[g].frames) mine.push_back(answers[static_cast<std::size_t>(f - frames.data())]);
-    results[g] = Summarise(detector, groups[g], bounds, mine, {}, options.keep_errors);
+    for (const FrameRecord* f : groups[g].frames) {
+      const auto i = static_cast<std::size_t>(f - frames.data());
+      mine.push_back(answers[i]);
+      if (!us.empty()) mine_us.push_back(us[i]);
+    }
+    results[g] = Summarise(detector, groups[g], bounds, mine, mine_us, options.keep_errors);
   });
   return results;
 }

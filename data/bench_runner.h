@@ -89,12 +89,12 @@ std::vector<BenchResult> RunBench(const DatasetManifest& manifest, const std::ve
 
 // Scores answers made elsewhere (`answers[i]` is the answer for `frames[i]`)
 // exactly as RunBench scores a built-in detector: the same groups, bounds and
-// statistics, one result per condition named `detector`. The answers were not
-// timed here: us_per_frame and its median are NaN and `us` is empty.
+// statistics, one result per condition named `detector`. `us[i]`, if given,
+// is the time answers[i] took; without it us_per_frame and its median are NaN.
 std::vector<BenchResult> ScoreAnswers(const std::string& detector, const DatasetManifest& manifest,
                                       const std::vector<FrameRecord>& frames,
                                       const std::vector<vision::SpotMeasurement>& answers,
-                                      const BenchOptions& options);
+                                      const BenchOptions& options, const std::vector<double>& us = {});
 
 // Table with one row per result: detector, condition id and values, frames,
 // bias_u_px, bias_v_px, rmse_px, crlb_px, rmse_over_crlb, detection_rate,

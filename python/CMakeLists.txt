@@ -13,7 +13,7 @@ endif()
 
 set(BEAMGUIDE_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/beamguide)
 pybind11_add_module(beamguide_python_core
-  src/module.cc src/convert.cc src/bind_vision.cc src/bind_sim.cc src/bind_data.cc)
+  src/module.cc src/convert.cc src/bind_vision.cc src/bind_sim.cc src/bind_data.cc src/bind_bench.cc)
 set_target_properties(beamguide_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${BEAMGUIDE_PYTHON_PACKAGE_DIR}

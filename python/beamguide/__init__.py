@@ -6,6 +6,8 @@ renderer, datasets and the closed loop of Koren & Shoham (1987), on numpy arrays
     m = beamguide.detect(image, "gauss-mle")                  # dict: found, u_px, v_px, ...
     print(m["u_px"] - truth["u_px"], m["v_px"] - truth["v_px"])
 
+    table = beamguide.bench({"mine": my_fn, "cog": "cog"}, dataset="benchmark-v1")  # bench's table
+
 Errors are beamguide.ConfigError (a ValueError) and beamguide.InputError (an
 OSError), carrying the one-line message the command-line tool prints.
 """
@@ -19,7 +21,7 @@ from ._core import (ConfigError, Detector, Frames, InputError, __version__, crlb
                     render, revision)
 from . import _core
 
-__all__ = ["ConfigError", "InputError", "Detector", "Frames", "RunResult", "crlb", "detect",
+__all__ = ["BenchTable", "ConfigError", "InputError", "Detector", "Frames", "RunResult", "bench", "crlb", "detect",
            "detector_names", "open_frames", "render", "run", "timeseries_columns", "__version__", "revision"]
 
 
@@ -36,6 +38,48 @@ def detect(image, name="cog", params=None, camera=None, bit_depth=0):
     if array.ndim == 3:
         return detector.detect_batch(array)
     return detector.detect(array)
+
+
+class BenchTable:
+    """The table of `beamguide bench`: markdown and csv text, and rows (a list of
+    dicts: detector, condition, the condition's values, frames, bias_u_px, ...;
+    numbers as floats, NaN where the tool leaves a cell empty)."""
+
+    def __init__(self, markdown, csv_text):
+        self.markdown = markdown
+        self.csv = csv_text
+        self.rows = []
+        for row in csv.DictReader(io.StringIO(csv_text)):
+            self.rows.append({k: (v if k in ("detector", "condition") else float(v) if v else float("nan"))
+                              for k, v in row.items()})
+
+    def __repr__(self):
+        return self.markdown
+
+
+def bench(detectors, dataset, threads=2, exact_crlb=False):
+    """Benchmarks detectors on a dataset with truth (e.g. `beamguide record
+    --preset benchmark-v1`): the same table as `beamguide bench`.
+
+    `detectors` maps names to either a built-in detector's name ("cog") or a
+    function fn(image: numpy array) -> (found, u_px, v_px), or a dict with
+    found, u_px, v_px and optionally cov_uu_px2, cov_uv_px2, cov_vv_px2,
+    signal (Detector.detect's dict is one). Functions are called on every frame
+    in the dataset's order; their us_per_frame is the time of one call from the
+    C++ side (the frame's array view, the call, reading the answer).
+    """
+    python, builtins = [], []
+    for name, d in detectors.items():
+        if isinstance(d, str):
+            if d != name:
+                raise ConfigError(f"bench: detectors[{name!r}] = {d!r}: a built-in keeps its own name")
+            builtins.append(d)
+        elif callable(d):
+            python.append((name, d))
+        else:
+            raise ConfigError(f"bench: detectors[{name!r}] is neither a detector name nor a function")
+    raw = _core._bench(str(dataset), python, builtins, int(threads), bool(exact_crlb))
+    return BenchTable(raw["markdown"], raw["csv"])
 
 
 def open_frames(path, skip_bad_frames=False):

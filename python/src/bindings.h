@@ -8,5 +8,6 @@ namespace beamguide::python {
 void BindVision(pybind11::module_& m);
 void BindSim(pybind11::module_& m);
 void BindData(pybind11::module_& m);
+void BindBench(pybind11::module_& m);
 
 }  // namespace beamguide::python

@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   beamguide::python::BindVision(m);
   beamguide::python::BindSim(m);
   beamguide::python::BindData(m);
+  beamguide::python::BindBench(m);
 }
