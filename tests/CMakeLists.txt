@@ -30,3 +30,10 @@ add_test(NAME install.consumer
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
 add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME layering.libraries_do_not_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/libraries_do_not_plot_test.sh ${PROJECT_SOURCE_DIR})
+
+# a detector written outside the project, scored on the frozen benchmark (README "Benchmark your own detector")
+if(BEAMGUIDE_PYTHON)
+  add_test(NAME score.outside_detector
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outside_detector_test.sh $<TARGET_FILE:beamguide> ${BEAMGUIDE_PYTHON}
+                   ${PROJECT_SOURCE_DIR})
+endif()
