@@ -38,6 +38,7 @@ class Reader {
     if (!in) throw InputError(path_ + ": cannot open the detections file");
     std::string line;
     if (!NextLine(in, line)) throw InputError(path_ + ": empty file (expected a header line: " + Joined(Required()) + ")");
+    if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // the UTF-8 mark spreadsheets write
     Header(line);
     Index();
     Detections d;

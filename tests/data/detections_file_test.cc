@@ -78,6 +78,12 @@ TEST(DetectionsFile, MatchesByFileWithoutAFrameColumnAndReadsACovariance) {
   EXPECT_EQ(d.answers[1].cov_vv_px2, 0.25);
 }
 
+TEST(DetectionsFile, SkipsTheByteOrderMarkOfASpreadsheetExport) {
+  const Detections d = ReadDetections(File("bom", "\xEF\xBB\xBF" "frame,found,u_px,v_px\r\n11,1,31,21\r\n"), Frames());
+  EXPECT_EQ(d.key, "frame");
+  EXPECT_TRUE(d.answers[1].found());
+}
+
 TEST(DetectionsFile, AFrameWithoutARowIsNotFoundAndListed) {
   const Detections d = ReadDetections(File("missing", kHeader + "11,,1,31,21,,,,found\n"), Frames());
   EXPECT_EQ(d.missing, (std::vector<std::int64_t>{10, 12}));
