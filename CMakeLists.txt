@@ -97,6 +97,7 @@ set(BEAMGUIDE_BUILD_SHARE_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/bea
 file(MAKE_DIRECTORY ${BEAMGUIDE_BUILD_SHARE_DIR})
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts ${BEAMGUIDE_BUILD_SHARE_DIR}/scripts SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/loop/scenarios ${BEAMGUIDE_BUILD_SHARE_DIR}/scenarios SYMBOLIC)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/campaign/examples ${BEAMGUIDE_BUILD_SHARE_DIR}/campaigns SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/arm/presets ${BEAMGUIDE_BUILD_SHARE_DIR}/arm_presets SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/sim/optics/examples ${BEAMGUIDE_BUILD_SHARE_DIR}/optics SYMBOLIC)
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/samples ${BEAMGUIDE_BUILD_SHARE_DIR}/samples SYMBOLIC)
@@ -121,7 +122,7 @@ endfunction()
 # Modules: each folder owns its CMakeLists.txt (DESIGN.md section 2).
 # BEAMGUIDE_SKIP_MODULES (developers only) leaves folders out of a build tree.
 set(BEAMGUIDE_SKIP_MODULES "" CACHE STRING "Module folders to leave out (developer builds)")
-set(BEAMGUIDE_MODULES common control guidance vision sim/arm sim/optics sim/loop data)
+set(BEAMGUIDE_MODULES common control guidance vision sim/arm sim/optics sim/loop sim/campaign data)
 list(REMOVE_ITEM BEAMGUIDE_MODULES ${BEAMGUIDE_SKIP_MODULES})
 foreach(m ${BEAMGUIDE_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/${m}/CMakeLists.txt)

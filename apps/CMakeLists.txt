@@ -10,7 +10,7 @@ target_include_directories(beamguide PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamguide PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json visp_core ${OpenCV_LIBS}
                       beamguide_warnings)
 foreach(lib beamguide_common beamguide_control beamguide_guidance beamguide_vision
-            beamguide_sim_arm beamguide_sim_optics beamguide_sim_loop beamguide_data)
+            beamguide_sim_arm beamguide_sim_optics beamguide_sim_loop beamguide_sim_campaign beamguide_data)
   if(TARGET ${lib})
     target_link_libraries(beamguide PRIVATE ${lib})
   endif()

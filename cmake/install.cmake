@@ -1,6 +1,7 @@
 # Install rules and the CMake package: find_package(beamguide) gives the
 # namespaced targets beamguide::common, ::control, ::guidance, ::vision,
-# ::sim_arm, ::sim_optics, ::sim_loop, ::data and ::sim (all three sim parts).
+# ::sim_arm, ::sim_optics, ::sim_loop, ::sim_campaign, ::data and ::sim (the three
+# simulation parts arm, optics and loop).
 include(CMakePackageConfigHelpers)
 
 add_library(beamguide_sim INTERFACE)
@@ -25,6 +26,7 @@ set(_share ${CMAKE_INSTALL_DATADIR}/beamguide)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION ${_share}/scripts USE_SOURCE_PERMISSIONS
         PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/loop/scenarios/ DESTINATION ${_share}/scenarios)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/campaign/examples/ DESTINATION ${_share}/campaigns)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/arm/presets/ DESTINATION ${_share}/arm_presets)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sim/optics/examples/ DESTINATION ${_share}/optics)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/samples/ DESTINATION ${_share}/samples)

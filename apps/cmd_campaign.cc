@@ -1,0 +1,177 @@
+// `beamguide campaign CAMPAIGN.yaml --out DIR`: many runs of a scenario over a
+// grid, random samples and seeds (sim/campaign), on worker threads of this
+// process or as a Slurm job array, and their tables, report and figures.
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "apps/plots.h"
+#include "apps/threads_option.h"
+#include "beamguide/common/atomic_file.h"
+#include "beamguide/common/errors.h"
+#include "beamguide/sim/campaign/campaign_outputs.h"
+#include "beamguide/sim/campaign/campaign_runner.h"
+#include "beamguide/sim/campaign/run_list.h"
+#include "beamguide/sim/campaign/slurm_script.h"
+
+namespace beamguide::apps {
+namespace {
+
+namespace fs = std::filesystem;
+namespace cg = sim::campaign;
+
+struct CampaignOptions {
+  std::string campaign;
+  std::string out;
+  std::string backend = "local";
+  int jobs = 0;
+  bool resume = false;
+  int task = -1;
+  int of = 0;
+  bool collect = false;
+  bool no_plots = false;
+  bool quiet = false;
+  cg::SlurmParams slurm;
+};
+
+std::string Seconds(double s) {
+  if (!std::isfinite(s)) return "?";
+  char buf[32];
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else std::snprintf(buf, sizeof buf, "%.1f min", s / 60.0);
+  return buf;
+}
+
+// done/total, failures, ETA: on a terminal one line rewritten; in a log a line every 10 %
+std::function<void(const cg::Progress&)> ProgressPrinter(bool quiet) {
+  if (quiet) return {};
+  const bool tty = isatty(fileno(stderr));
+  auto last_decile = std::make_shared<long>(-1);
+  return [tty, last_decile](const cg::Progress& p) {
+    const long decile = p.total ? static_cast<long>(10 * p.done / p.total) : 10;
+    if (!tty && decile == *last_decile && p.done != p.total) return;
+    *last_decile = decile;
+    std::fprintf(stderr, "%scampaign: %zu/%zu done, %zu failed%s, %s elapsed, ETA %s%s", tty ? "\r" : "", p.done,
+                 p.total, p.failed, p.skipped ? (", " + std::to_string(p.skipped) + " complete before").c_str() : "",
+                 Seconds(p.elapsed_s).c_str(), Seconds(p.eta_s).c_str(), tty && p.done != p.total ? "   " : "\n");
+  };
+}
+
+std::string Absolute(const std::string& path) { return fs::absolute(path).lexically_normal().string(); }
+
+std::vector<std::string> Figures(const std::string& out) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    if (e.path().extension() == ".png") names.push_back(e.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// tables, figures, then the report that lists them
+int Finish(const cg::Campaign& c, const std::vector<cg::RunRecord>& records, const CampaignOptions& o) {
+  cg::WriteCampaignTables(c, records, o.out);
+  if (!o.no_plots) PlotFolder("plot_campaign.py", o.out);
+  WriteFileAtomic(o.out + "/report.md", cg::ReportMarkdown(c, records, Figures(o.out)));
+  std::size_t ok = 0, failed = 0, missing = 0;
+  for (const cg::RunRecord& r : records) {
+    ok += r.status == "ok";
+    failed += r.status == "failed";
+    missing += r.status == "missing";
+  }
+  std::printf("campaign %s: %zu runs, %zu ok, %zu failed, %zu missing\n", c.spec.name.c_str(), records.size(), ok,
+              failed, missing);
+  if (missing > 0) std::printf("  missing runs: rerun with --resume (or collect again after the array tasks end)\n");
+  std::printf("campaign folder: %s (campaign.csv, summary.json, report.md)\n", o.out.c_str());
+  return 0;
+}
+
+int WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
+  std::error_code ec;
+  const std::string tool = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec || tool.empty()) throw InputError("campaign: cannot find the beamguide executable (/proc/self/exe)");
+  const std::string out = Absolute(o.out);
+  PrepareOutputFolder(out + "/slurm", "Slurm task logs");
+  WriteFileAtomic(out + "/runs.json", cg::RunListJson(c).dump(2) + "\n");
+  WriteFileAtomic(out + "/campaign.sbatch", cg::SbatchScript(c, o.slurm, tool, Absolute(o.campaign), out));
+  std::printf("wrote %s/campaign.sbatch: %zu runs in %d array tasks\n", out.c_str(), c.runs.size(),
+              cg::TaskCount(c.runs.size(), o.slurm));
+  std::printf("  the folder must be on a filesystem every node shares\n");
+  std::printf("  submit:  sbatch %s/campaign.sbatch\n", out.c_str());
+  std::printf("  collect: beamguide campaign %s --out %s --collect\n", o.campaign.c_str(), out.c_str());
+  return 0;
+}
+
+int Run(CampaignOptions o) {
+  if (o.backend != "local" && o.backend != "slurm") {
+    throw ConfigError("campaign: --backend must be local or slurm (got '" + o.backend + "')");
+  }
+  if ((o.task >= 0) != (o.of > 0)) throw ConfigError("campaign: --task K and --of N go together");
+  if (o.task >= 0 && o.task >= o.of) {
+    throw ConfigError("campaign: --task " + std::to_string(o.task) + " is not below --of " + std::to_string(o.of));
+  }
+  if (o.collect && o.task >= 0) throw ConfigError("campaign: --collect merges every task's runs; drop --task");
+  o.slurm.Validate();
+  const int jobs = ThreadsOption(o.jobs, "campaign --jobs");
+  const cg::Campaign c = cg::LoadCampaign(o.campaign);  // every key checked before anything runs
+  PrepareOutputFolder(o.out, "campaign folder");
+
+  if (o.collect) return Finish(c, cg::ReadRecords(c, o.out), o);
+  if (o.backend == "slurm" && o.task < 0) return WriteSlurmJob(c, o);
+
+  cg::RunnerOptions r;
+  r.jobs = jobs;
+  r.resume = o.resume;
+  r.progress = ProgressPrinter(o.quiet);
+  if (o.task >= 0) {  // one array task: its chunk's run folders only
+    const auto [first, last] = cg::ChunkRange(c.runs.size(), o.of, o.task);
+    r.first = first;
+    r.last = last;
+    const auto records = cg::RunCampaign(c, o.out, r);
+    std::size_t failed = 0;
+    for (const auto& rec : records) failed += rec.status != "ok";
+    std::printf("task %d of %d: runs %zu-%zu, %zu failed\n", o.task, o.of, first, last, failed);
+    return 0;
+  }
+  return Finish(c, cg::RunCampaign(c, o.out, r), o);
+}
+
+const CommandRegistrar kCampaign(
+    "campaign", "Run a scenario over a grid, random samples and seeds: tables, summary, report, figures",
+    [](CLI::App& app) {
+      auto o = std::make_shared<CampaignOptions>();
+      app.add_option("campaign", o->campaign, "Campaign YAML file (docs/campaigns.md)")->required()->check(CLI::ExistingFile);
+      app.add_option("--out", o->out, "Campaign folder to write")->required();
+      app.add_option("--backend", o->backend, "local (worker threads here) or slurm (write an sbatch job array)")
+          ->capture_default_str();
+      app.add_option("--jobs", o->jobs, "Worker threads (0: one per core)")->capture_default_str();
+      app.add_flag("--resume", o->resume, "Skip runs complete with the same resolved config; rerun failed and missing ones");
+      app.add_option("--task", o->task, "Run only chunk K (0-based) of --of N (what each Slurm array task runs)");
+      app.add_option("--of", o->of, "The number of chunks of --task");
+      app.add_flag("--collect", o->collect, "Merge the run folders in --out into the tables, report and figures");
+      app.add_flag("--no-plots", o->no_plots, "Do not draw the figures");
+      app.add_flag("--quiet", o->quiet, "No progress on stderr");
+      app.add_option("--slurm-tasks", o->slurm.tasks, "Array tasks (0: one per --slurm-runs-per-task runs)")
+          ->capture_default_str();
+      app.add_option("--slurm-runs-per-task", o->slurm.runs_per_task, "Runs per array task")->capture_default_str();
+      app.add_option("--slurm-max-parallel", o->slurm.max_parallel, "At most this many array tasks at once (0: no limit)")
+          ->capture_default_str();
+      app.add_option("--slurm-cpus-per-task", o->slurm.cpus_per_task, "CPUs (worker threads) of each task")
+          ->capture_default_str();
+      app.add_option("--slurm-partition", o->slurm.partition, "Partition (empty: the default)");
+      app.add_option("--slurm-time", o->slurm.time, "Time limit of each task")->capture_default_str();
+      app.add_option("--slurm-mem", o->slurm.mem, "Memory of each task")->capture_default_str();
+      return [o]() { return Run(*o); };
+    });
+
+}  // namespace
+}  // namespace beamguide::apps

@@ -1,0 +1,123 @@
+// The Slurm backend without a cluster: the script's content, the chunking,
+// and chunks run one by one then collected giving the local table.
+#include "beamguide/sim/campaign/slurm_script.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "beamguide/common/errors.h"
+#include "tests/sim/campaign/campaign_test_util.h"
+
+namespace beamguide::sim::campaign {
+namespace {
+
+using testing::FreshDir;
+using testing::ReadText;
+using testing::TinyCampaign;
+using testing::WithoutWallTime;
+
+TEST(CampaignSlurm, ChunksCoverEveryRunOnce) {
+  for (std::size_t runs : {1u, 7u, 8u, 100u}) {
+    for (int tasks : {1, 3, 8}) {
+      std::size_t next = 0;
+      for (int k = 0; k < tasks; ++k) {
+        const auto [b, e] = ChunkRange(runs, tasks, k);
+        EXPECT_EQ(b, next);
+        EXPECT_LE(e - b, runs / static_cast<std::size_t>(tasks) + 1);
+        next = e;
+      }
+      EXPECT_EQ(next, runs);
+    }
+  }
+  SlurmParams p;
+  EXPECT_EQ(TaskCount(18, p), 3);  // 8 runs per task
+  p.tasks = 50;
+  EXPECT_EQ(TaskCount(18, p), 18);  // never more tasks than runs
+  p.runs_per_task = 0;
+  EXPECT_THROW(p.Validate(), ConfigError);
+}
+
+TEST(CampaignSlurm, ScriptNamesTheArrayTheChunksAndThePaths) {
+  const std::string dir = FreshDir("script");
+  const Campaign c = LoadCampaign(TinyCampaign(dir, "grid:\n  - {key: arm.initial_q2_deg, values: [60, 90, 120]}\n"));
+  SlurmParams p;
+  p.runs_per_task = 4;
+  p.max_parallel = 2;
+  p.cpus_per_task = 2;
+  p.partition = "short";
+  p.time = "00:10:00";
+  p.mem = "1G";
+  const std::string s = SbatchScript(c, p, "/opt/bg/bin/beamguide", "/data/c.yaml", "/shared/out");
+  EXPECT_EQ(s.rfind("#!/bin/bash\n", 0), 0u);
+  EXPECT_NE(s.find("#SBATCH --array=0-1%2\n"), std::string::npos) << s;  // 6 runs, 4 per task
+  EXPECT_NE(s.find("#SBATCH --cpus-per-task=2\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --partition=short\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --time=00:10:00\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --mem=1G\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("#SBATCH --output=/shared/out/slurm/task-%a.out\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("exec '/opt/bg/bin/beamguide' campaign '/data/c.yaml' --out '/shared/out' "
+                   "--task \"$SLURM_ARRAY_TASK_ID\" --of 2 --jobs 2 --resume"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("shares"), std::string::npos) << s;  // says the folder must be shared
+  p.partition.clear();
+  p.max_parallel = 0;
+  const std::string plain = SbatchScript(c, p, "bg", "c.yaml", "out");
+  EXPECT_EQ(plain.find("--partition"), std::string::npos);
+  EXPECT_NE(plain.find("#SBATCH --array=0-1\n"), std::string::npos) << plain;
+}
+
+int Cli(const std::string& args, const std::string& log) {
+  return std::system((std::string(BEAMGUIDE_CLI) + " campaign " + args + " > " + log + " 2>&1").c_str());
+}
+
+// What each array task runs, by hand, then --collect: the local table (minus wall time).
+TEST(CampaignSlurm, ChunksByHandThenCollectGiveTheLocalTable) {
+  const std::string dir = FreshDir("chunks");
+  const std::string file =
+      TinyCampaign(dir, "seeds_per_point: 2\ngrid:\n  - {key: arm.initial_q2_deg, values: [60, 120]}\n");
+  const std::string log = dir + "/log.txt";
+  ASSERT_EQ(Cli(file + " --out " + dir + "/local --jobs 2 --no-plots --quiet", log), 0) << ReadText(log);
+  ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --backend slurm --slurm-runs-per-task 3 --no-plots", log), 0)
+      << ReadText(log);
+  const std::string script = ReadText(dir + "/slurm/campaign.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;  // 8 runs, 3 per task
+  EXPECT_NE(script.find("--of 3"), std::string::npos) << script;
+  EXPECT_NE(ReadText(dir + "/slurm/runs.json").find("\"joint-p001-s01\""), std::string::npos);
+  for (int k = 2; k >= 0; --k) {  // in any order
+    ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --task " + std::to_string(k) + " --of 3 --jobs 1 --quiet", log), 0)
+        << ReadText(log);
+  }
+  ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --collect --no-plots", log), 0) << ReadText(log);
+  const std::string local = ReadText(dir + "/local/campaign.csv");
+  ASSERT_FALSE(local.empty());
+  EXPECT_EQ(WithoutWallTime(ReadText(dir + "/slurm/campaign.csv")), WithoutWallTime(local));
+  EXPECT_EQ(ReadText(dir + "/slurm/summary.json").size() > 100, true);
+  // a task that never ran leaves its runs missing, named by --collect
+  const std::string partial = dir + "/partial";
+  ASSERT_EQ(Cli(file + " --out " + partial + " --task 0 --of 3 --quiet", log), 0) << ReadText(log);
+  ASSERT_EQ(Cli(file + " --out " + partial + " --collect --no-plots", log), 0) << ReadText(log);
+  EXPECT_NE(ReadText(log).find("2 ok, 0 failed, 6 missing"), std::string::npos) << ReadText(log);
+}
+
+TEST(CampaignSlurm, BadCampaignIsExitTwoWithOneLine) {
+  const std::string dir = FreshDir("cli_bad");
+  const std::string file = TinyCampaign(dir, "grid:\n  - {key: arm.no_such_hz, values: [1]}\n");
+  const std::string log = dir + "/log.txt";
+  const int status = Cli(file + " --out " + dir + "/out", log);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string text = ReadText(log);
+  EXPECT_NE(text.find("arm.no_such_hz"), std::string::npos) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << text;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/runs"));
+}
+
+}  // namespace
+}  // namespace beamguide::sim::campaign
