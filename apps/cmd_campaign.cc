@@ -100,6 +100,9 @@ int WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
   const std::string tool = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec || tool.empty()) throw InputError("campaign: cannot find the beamguide executable (/proc/self/exe)");
   const std::string out = Absolute(o.out);
+  if (out.find_first_of(" \t\n") != std::string::npos) {
+    throw ConfigError("campaign: --out '" + out + "': an #SBATCH --output line cannot hold spaces");
+  }
   PrepareOutputFolder(out + "/slurm", "Slurm task logs");
   WriteFileAtomic(out + "/runs.json", cg::RunListJson(c).dump(2) + "\n");
   WriteFileAtomic(out + "/campaign.sbatch", cg::SbatchScript(c, o.slurm, tool, Absolute(o.campaign), out));

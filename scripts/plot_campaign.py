@@ -16,6 +16,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.colors import LogNorm  # noqa: E402
 
 
 def number(cell):
@@ -76,18 +77,25 @@ def heatmaps(out, runs, rows, metrics):
         fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8), squeeze=False)
         values = finite([c for v in variants for row in grids[v] for c in row])
         lo, hi = (min(values), max(values)) if values else (0, 1)
+        # a few cells far above the rest (an unstable corner) would flatten a linear scale
+        log_scale = lo > 0 and hi / lo > 100
         for ax, (title, g) in zip(axes[0], panels):
             is_diff = " - " in title
             if is_diff:
                 span = max([abs(c) for row in g for c in row if math.isfinite(c)] or [1.0]) or 1.0
                 im = ax.imshow(g, origin="lower", cmap="RdBu_r", vmin=-span, vmax=span, aspect="auto")
+            elif log_scale:
+                im = ax.imshow(g, origin="lower", cmap="viridis", norm=LogNorm(vmin=lo, vmax=hi), aspect="auto")
             else:
                 im = ax.imshow(g, origin="lower", cmap="viridis", vmin=lo, vmax=hi if hi > lo else lo + 1,
                                aspect="auto")
             for i, row in enumerate(g):
                 for j, c in enumerate(row):
                     # dark text on the bright end of viridis, light on the dark end
-                    light = not is_diff and math.isfinite(c) and (c - lo) < 0.6 * (hi - lo)
+                    if log_scale and not is_diff and math.isfinite(c):
+                        light = math.log(c / lo) < 0.6 * math.log(hi / lo)
+                    else:
+                        light = not is_diff and math.isfinite(c) and (c - lo) < 0.6 * (hi - lo)
                     ax.text(j, i, "-" if not math.isfinite(c) else f"{c:.3g}", ha="center", va="center",
                             fontsize=8, color="w" if light else "k")
             ax.set_xticks(range(len(xs)), xs)
@@ -96,7 +104,8 @@ def heatmaps(out, runs, rows, metrics):
             ax.set_ylabel(ky)
             ax.set_title(title)
             fig.colorbar(im, ax=ax, shrink=0.85)
-        fig.suptitle(f"{m} (mean over seeds and samples; '-': no finite value)")
+        scale = ", log colour scale" if log_scale else ""
+        fig.suptitle(f"{m} (mean over seeds and samples; '-': no finite value{scale})")
         fig.tight_layout()
         fig.savefig(out / f"heatmap_{m}.png", dpi=100)
         plt.close(fig)
@@ -105,7 +114,9 @@ def heatmaps(out, runs, rows, metrics):
 def cdf(ax, values, label):
     v = sorted(finite(values))
     if v:
-        ax.step(v, [(i + 1) / len(v) for i in range(len(v))], where="post", label=f"{label} (n={len(v)})")
+        # over all runs: a run where the metric is NaN (never settled) keeps the curve below 1
+        ax.step(v, [(i + 1) / len(values) for i in range(len(v))], where="post",
+                label=f"{label} ({len(v)} of {len(values)} finite)")
 
 
 def cdfs(out, runs, rows, metrics):

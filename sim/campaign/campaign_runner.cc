@@ -130,7 +130,16 @@ std::vector<RunRecord> RunCampaign(const Campaign& campaign, const std::string& 
 std::vector<RunRecord> ReadRecords(const Campaign& campaign, const std::string& out) {
   std::vector<RunRecord> records;
   records.reserve(campaign.runs.size());
-  for (const RunSpec& run : campaign.runs) records.push_back(ReadRecord(RunDir(out, run) + "/result.json", run.id));
+  for (const RunSpec& run : campaign.runs) {
+    RunRecord r = ReadRecord(RunDir(out, run) + "/result.json", run.id);
+    if (r.status == "ok" && !IsComplete(run, RunDir(out, run))) {
+      // a result of another campaign file in the same folder is not this run's
+      r = RunRecord{};
+      r.id = run.id;
+      r.error = "runs/" + run.id + "/config.yaml is not this campaign's (rerun with --resume)";
+    }
+    records.push_back(std::move(r));
+  }
   return records;
 }
 

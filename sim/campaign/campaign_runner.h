@@ -44,7 +44,8 @@ bool IsComplete(const RunSpec& run, const std::string& run_dir);
 // Runs the selected runs; the records are in campaign order.
 std::vector<RunRecord> RunCampaign(const Campaign& campaign, const std::string& out, const RunnerOptions& options);
 
-// The records of every run as their folders hold them (missing where none).
+// The records of every run as their folders hold them: missing where there
+// is none, or where the folder's config.yaml is not the one the run resolves to.
 std::vector<RunRecord> ReadRecords(const Campaign& campaign, const std::string& out);
 
 }  // namespace beamguide::sim::campaign

@@ -85,6 +85,13 @@ TEST(CampaignRunner, ResumeSkipsCompleteRunsAndRerunsTheOthers) {
   WriteFileAtomic(out + "/runs/endpoint-p000-s00/result.json", "{\"status\": \"failed\"}\n");
   std::filesystem::remove_all(out + "/runs/joint-p001-s01");
   WriteFileAtomic(out + "/runs/joint-p000-s00/config.yaml", "name: edited\n");
+  // what --collect sees: the edited folder is not this campaign's run
+  const auto seen = ReadRecords(c, out);
+  EXPECT_EQ(seen[0].status, "failed");
+  EXPECT_EQ(seen[4].status, "missing");
+  EXPECT_NE(seen[4].error.find("config.yaml"), std::string::npos);
+  EXPECT_EQ(seen[7].status, "missing");
+  EXPECT_EQ(seen[1].status, "ok");
   const std::string third = CampaignCsv(c, RunCampaign(c, out, o));
   EXPECT_EQ(last.skipped, 5u);
   EXPECT_EQ(last.done, 8u);

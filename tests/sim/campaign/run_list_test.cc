@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "tests/sim/campaign/campaign_test_util.h"
@@ -92,6 +93,25 @@ TEST(CampaignRunList, SamplesAreDrawnFromTheirOwnSeedWithinTheirRanges) {
   EXPECT_NE(d.runs[0].values[1].second, c.runs[0].values[1].second);
   EXPECT_EQ(d.runs[0].id, c.runs[0].id);
   EXPECT_EQ(d.runs[0].seed, c.runs[0].seed);
+}
+
+}  // namespace
+}  // namespace beamguide::sim::campaign
+
+namespace beamguide::sim::campaign {
+namespace {
+
+// Every shipped campaign expands and passes the key check.
+TEST(CampaignRunList, ShippedCampaignsLoad) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(BEAMGUIDE_CAMPAIGNS)) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Campaign c = LoadCampaign(e.path().string());
+    EXPECT_GE(c.runs.size(), 2u);
+    ++n;
+  }
+  EXPECT_GE(n, 2);
 }
 
 }  // namespace
