@@ -23,15 +23,17 @@ std::string ValueText(const YAML::Node& node) {
   return out.c_str();
 }
 
-// `name` beside the campaign file, else a shipped scenario.
+// `name` beside the campaign file, else a shipped scenario; absolute, so
+// that a run's error messages do not depend on where the campaign ran from
+// (a Slurm task gets the campaign file's absolute path).
 std::string ResolveScenario(const std::string& name, const std::string& source, const std::string& key) {
   const fs::path given(name);
   if (given.is_absolute()) return name;
   const fs::path beside = fs::path(source).parent_path() / given;
   std::error_code ec;
-  if (fs::is_regular_file(beside, ec)) return beside.string();
+  if (fs::is_regular_file(beside, ec)) return fs::absolute(beside).lexically_normal().string();
   const std::string shipped = SharePath("scenarios/" + name);
-  if (!ShareDir().empty() && fs::is_regular_file(shipped, ec)) return shipped;
+  if (!ShareDir().empty() && fs::is_regular_file(shipped, ec)) return fs::absolute(shipped).lexically_normal().string();
   throw ConfigError(source + ": " + key + ": '" + name + "' is neither beside the campaign file nor a shipped scenario");
 }
 

@@ -39,12 +39,14 @@ inline std::string ShortSet() {
 }
 
 // A campaign file in `dir`: both controllers, then `body` (grid, samples, ...).
-inline std::string TinyCampaign(const std::string& dir, const std::string& body, const std::string& name = "c.yaml") {
+// The joint variant's scenario is `joint_scenario` (a name beside the file, or a path).
+inline std::string TinyCampaign(const std::string& dir, const std::string& body, const std::string& name = "c.yaml",
+                                const std::string& joint_scenario = std::string(BEAMGUIDE_SCENARIOS) + "/impulse_joint.yaml") {
   const std::string scenarios = BEAMGUIDE_SCENARIOS;
   return WriteText(dir + "/" + name, "name: tiny\nseed: 5\n" + ShortSet() +
                                          "variants:\n"
                                          "  - {name: endpoint, scenario: " + scenarios + "/impulse_endpoint.yaml}\n"
-                                         "  - {name: joint, scenario: " + scenarios + "/impulse_joint.yaml}\n" + body);
+                                         "  - {name: joint, scenario: " + joint_scenario + "}\n" + body);
 }
 
 // campaign.csv without its last two columns (wall_time_s, realtime_factor).

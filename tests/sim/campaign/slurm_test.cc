@@ -80,30 +80,40 @@ int Cli(const std::string& args, const std::string& log) {
 // What each array task runs, by hand, then --collect: the local table (minus wall time).
 TEST(CampaignSlurm, ChunksByHandThenCollectGiveTheLocalTable) {
   const std::string dir = FreshDir("chunks");
-  const std::string file =
-      TinyCampaign(dir, "seeds_per_point: 2\ngrid:\n  - {key: arm.initial_q2_deg, values: [60, 120]}\n");
+  // with failing runs, whose error messages name the scenario file, here one
+  // beside the campaign by a relative name
+  testing::WriteText(dir + "/joint.yaml", std::string("base: ") + BEAMGUIDE_SCENARIOS + "/impulse_joint.yaml\n");
+  const std::string file = TinyCampaign(dir,
+                                        "grid:\n  - {key: arm.initial_q2_deg, values: [60, 120]}\n"
+                                        "  - {key: metrics.settle_band_m, values: [0.00012, -1]}\n",
+                                        "c.yaml", "joint.yaml");
   const std::string log = dir + "/log.txt";
-  ASSERT_EQ(Cli(file + " --out " + dir + "/local --jobs 2 --no-plots --quiet", log), 0) << ReadText(log);
+  // the local run from the campaign's folder, by a relative path; the tasks get the absolute one
+  ASSERT_EQ(std::system(("cd " + dir + " && " + BEAMGUIDE_CLI + " campaign c.yaml --out local --jobs 2 --no-plots --quiet > " +
+                         log + " 2>&1").c_str()),
+            0)
+      << ReadText(log);
   ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --backend slurm --slurm-runs-per-task 3 --no-plots", log), 0)
       << ReadText(log);
   const std::string script = ReadText(dir + "/slurm/campaign.sbatch");
   EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;  // 8 runs, 3 per task
   EXPECT_NE(script.find("--of 3"), std::string::npos) << script;
-  EXPECT_NE(ReadText(dir + "/slurm/runs.json").find("\"joint-p001-s01\""), std::string::npos);
+  EXPECT_NE(ReadText(dir + "/slurm/runs.json").find("\"joint-p003-s00\""), std::string::npos);
   for (int k = 2; k >= 0; --k) {  // in any order
     ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --task " + std::to_string(k) + " --of 3 --jobs 1 --quiet", log), 0)
         << ReadText(log);
   }
   ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --collect --no-plots", log), 0) << ReadText(log);
   const std::string local = ReadText(dir + "/local/campaign.csv");
-  ASSERT_FALSE(local.empty());
+  ASSERT_NE(local.find(",failed,2,"), std::string::npos) << local;
+  EXPECT_NE(local.find(dir + "/joint.yaml"), std::string::npos) << local;
   EXPECT_EQ(WithoutWallTime(ReadText(dir + "/slurm/campaign.csv")), WithoutWallTime(local));
   EXPECT_EQ(ReadText(dir + "/slurm/summary.json").size() > 100, true);
   // a task that never ran leaves its runs missing, named by --collect
   const std::string partial = dir + "/partial";
   ASSERT_EQ(Cli(file + " --out " + partial + " --task 0 --of 3 --quiet", log), 0) << ReadText(log);
   ASSERT_EQ(Cli(file + " --out " + partial + " --collect --no-plots", log), 0) << ReadText(log);
-  EXPECT_NE(ReadText(log).find("2 ok, 0 failed, 6 missing"), std::string::npos) << ReadText(log);
+  EXPECT_NE(ReadText(log).find("1 ok, 1 failed, 6 missing"), std::string::npos) << ReadText(log);
 }
 
 TEST(CampaignSlurm, BadCampaignIsExitTwoWithOneLine) {
