@@ -1,6 +1,7 @@
 // report.md: the campaign's counts, every metric's distribution per variant,
 // the failed runs and the figures.
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "beamguide/common/errors.h"
@@ -10,7 +11,13 @@
 namespace beamguide::sim::campaign {
 namespace {
 
-std::string Cell(double x) { return std::isfinite(x) ? FormatValue(std::round(x * 1e4) / 1e4) : std::string("-"); }
+// 4 significant digits: metrics span 1e-4 mm (a settled run) to mm (an unstable one)
+std::string Cell(double x) {
+  if (!std::isfinite(x)) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
 
 }  // namespace
 
