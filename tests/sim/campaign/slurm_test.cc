@@ -131,3 +131,38 @@ TEST(CampaignSlurm, BadCampaignIsExitTwoWithOneLine) {
 
 }  // namespace
 }  // namespace beamguide::sim::campaign
+
+namespace beamguide::sim::campaign {
+namespace {
+
+// The local command end to end: tables, report, figures, and --resume.
+TEST(CampaignCli, LocalCampaignWritesTablesReportAndFigures) {
+  const std::string dir = testing::FreshDir("cli_local");
+  const std::string file = testing::TinyCampaign(dir,
+                                                 "grid:\n  - {key: arm.link2.first_mode_hz, values: [5, 7]}\n"
+                                                 "  - {key: arm.initial_q2_deg, values: [60, 120]}\n");
+  const std::string out = dir + "/out", log = dir + "/log.txt";
+  ASSERT_EQ(std::system((std::string(BEAMGUIDE_CLI) + " campaign " + file + " --out " + out + " --jobs 2 > " + log +
+                         " 2>&1").c_str()),
+            0)
+      << testing::ReadText(log);
+  const std::string text = testing::ReadText(log);
+  EXPECT_NE(text.find("campaign: 8/8 done, 0 failed"), std::string::npos) << text;
+  const std::string summary = testing::ReadText(out + "/summary.json");
+  EXPECT_NE(summary.find("\"by_axis\""), std::string::npos);
+  EXPECT_NE(summary.find("\"arm.link2.first_mode_hz\""), std::string::npos);
+  const std::string report = testing::ReadText(out + "/report.md");
+  EXPECT_NE(report.find("| max_error_mm | joint | 4 |"), std::string::npos) << report;
+  if (text.find("plots skipped") == std::string::npos) {  // a python with matplotlib
+    EXPECT_TRUE(std::filesystem::exists(out + "/heatmap_max_error_mm.png")) << text;
+    EXPECT_NE(report.find("(heatmap_max_error_mm.png)"), std::string::npos) << report;
+  }
+  ASSERT_EQ(std::system((std::string(BEAMGUIDE_CLI) + " campaign " + file + " --out " + out + " --resume --no-plots > " +
+                         log + " 2>&1").c_str()),
+            0);
+  EXPECT_NE(testing::ReadText(log).find("8/8 done, 0 failed, 8 complete before"), std::string::npos)
+      << testing::ReadText(log);
+}
+
+}  // namespace
+}  // namespace beamguide::sim::campaign
