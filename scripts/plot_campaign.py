@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Figures of `beamguide campaign`: a heatmap per metric over the first two grid
-axes (one panel per variant, and their difference where there are two), and
+axes (one panel per variant, and their difference where there are two; a line
+per variant over a single grid axis), and
 CDFs of every metric over random samples and seeds (with the paired variant
 difference where there are two).
 
@@ -111,6 +112,31 @@ def heatmaps(out, runs, rows, metrics):
         plt.close(fig)
 
 
+def lines(out, runs, rows, metrics):
+    """One grid axis: each metric's mean per value, a line per variant."""
+    key = runs["grid_keys"][0]
+    xs = []
+    for r in runs["runs"]:
+        if r["values"][key] not in xs:
+            xs.append(r["values"][key])
+    for m in metrics:
+        if not varies(rows, m):
+            continue
+        fig, ax = plt.subplots(figsize=(6, 3.8))
+        for v in runs["variants"]:
+            ys = [mean([number(r[m]) for r in rows if r["variant"] == v and r[key] == x]) for x in xs]
+            ax.plot(range(len(xs)), ys, marker="o", label=v)
+        ax.set_xticks(range(len(xs)), xs)
+        ax.set_xlabel(key)
+        ax.set_ylabel(m)
+        ax.grid(alpha=0.3)
+        ax.legend()
+        ax.set_title(f"{m} (mean over seeds and samples)")
+        fig.tight_layout()
+        fig.savefig(out / f"axis_{m}.png", dpi=100)
+        plt.close(fig)
+
+
 def cdf(ax, values, label):
     v = sorted(finite(values))
     if v:
@@ -161,6 +187,8 @@ def main(out):
         return
     if len(runs["grid_keys"]) >= 2:
         heatmaps(out, runs, rows, metrics)
+    elif len(runs["grid_keys"]) == 1:
+        lines(out, runs, rows, metrics)
     if runs["sample_keys"] or runs["seeds_per_point"] > 1:
         cdfs(out, runs, rows, metrics)
 
