@@ -123,6 +123,22 @@ nlohmann::ordered_json SummaryJson(const Campaign& c, const std::vector<RunRecor
     variants[v.name] = vj;
   }
   j["variants"] = variants;
+  if (c.spec.variants.size() == 2) {
+    // paired: the two variants of one point and seed index share their random numbers
+    const std::string a = c.spec.variants[0].name, b = c.spec.variants[1].name;
+    const std::size_t half = c.runs.size() / 2;  // variant slowest: run i of a pairs with run half + i of b
+    nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+    for (std::size_t m = 0; m < MetricColumns().size(); ++m) {
+      std::vector<double> diffs;
+      for (std::size_t i = 0; i < half; ++i) {
+        if (records[i].status == "ok" && records[half + i].status == "ok") {
+          diffs.push_back(records[half + i].metrics[m] - records[i].metrics[m]);
+        }
+      }
+      metrics[MetricColumns()[m].name] = StatsJson(ComputeStats(diffs));
+    }
+    j["difference"] = {{"of", b + " - " + a}, {"paired_by", "point and seed index, both runs ok"}, {"metrics", metrics}};
+  }
   return j;
 }
 

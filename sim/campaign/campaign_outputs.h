@@ -20,7 +20,8 @@ namespace beamguide::sim::campaign {
 std::string CampaignCsv(const Campaign& campaign, const std::vector<RunRecord>& records);
 
 // Per variant, and per variant and value of each grid axis (and each choice
-// sample key): n, mean, p5, p50, p95, max of every metric over its ok runs.
+// sample key): n, mean, p5, p50, p95, max of every metric over its ok runs;
+// with two variants, the same of their difference (second - first) run by run.
 nlohmann::ordered_json SummaryJson(const Campaign& campaign, const std::vector<RunRecord>& records);
 
 // The Markdown report; `figures` are file names in the campaign folder.

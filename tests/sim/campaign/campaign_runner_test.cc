@@ -65,6 +65,11 @@ TEST(CampaignRunner, AFailingRunIsRecordedAndTheOthersComplete) {
   const auto summary = SummaryJson(c, records);
   EXPECT_EQ(summary["failed"], 2);
   EXPECT_EQ(summary["variants"]["joint"]["metrics"]["max_error_mm"]["n"], 1);
+  // the one pair where both ran
+  EXPECT_EQ(summary["difference"]["of"], "joint - endpoint");
+  EXPECT_EQ(summary["difference"]["metrics"]["max_error_mm"]["n"], 1);
+  EXPECT_DOUBLE_EQ(summary["difference"]["metrics"]["max_error_mm"]["mean"].get<double>(),
+                   records[2].metrics[4] - records[0].metrics[4]);
 }
 
 TEST(CampaignRunner, ResumeSkipsCompleteRunsAndRerunsTheOthers) {

@@ -1,5 +1,5 @@
 // The Slurm backend without a cluster: the script's content, the chunking,
-// and chunks run one by one then collected giving the local table.
+// and the script run task by task then collected giving the local table.
 #include "beamguide/sim/campaign/slurm_script.h"
 
 #include <gtest/gtest.h>
@@ -77,8 +77,8 @@ int Cli(const std::string& args, const std::string& log) {
   return std::system((std::string(BEAMGUIDE_CLI) + " campaign " + args + " > " + log + " 2>&1").c_str());
 }
 
-// What each array task runs, by hand, then --collect: the local table (minus wall time).
-TEST(CampaignSlurm, ChunksByHandThenCollectGiveTheLocalTable) {
+// The generated script run once per array task id, then --collect: the local table (minus wall time).
+TEST(CampaignSlurm, ArrayTasksOneByOneThenCollectGiveTheLocalTable) {
   const std::string dir = FreshDir("chunks");
   // with failing runs, whose error messages name the scenario file, here one
   // beside the campaign by a relative name
@@ -99,8 +99,12 @@ TEST(CampaignSlurm, ChunksByHandThenCollectGiveTheLocalTable) {
   EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;  // 8 runs, 3 per task
   EXPECT_NE(script.find("--of 3"), std::string::npos) << script;
   EXPECT_NE(ReadText(dir + "/slurm/runs.json").find("\"joint-p003-s00\""), std::string::npos);
-  for (int k = 2; k >= 0; --k) {  // in any order
-    ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --task " + std::to_string(k) + " --of 3 --jobs 1 --quiet", log), 0)
+  // each array task as Slurm would start it: the script itself, with its task id, in any order
+  ASSERT_EQ(std::system(("bash -n " + dir + "/slurm/campaign.sbatch").c_str()), 0) << script;
+  for (int k = 2; k >= 0; --k) {
+    ASSERT_EQ(std::system(("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + dir + "/slurm/campaign.sbatch > " +
+                           log + " 2>&1").c_str()),
+              0)
         << ReadText(log);
   }
   ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --collect --no-plots", log), 0) << ReadText(log);
