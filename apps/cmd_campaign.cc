@@ -11,9 +11,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/plots.h"
+#include "apps/slurm_jobs.h"
 #include "apps/threads_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/errors.h"
@@ -37,6 +41,9 @@ struct CampaignOptions {
   int task = -1;
   int of = 0;
   bool collect = false;
+  bool no_submit = false;
+  bool no_wait = false;
+  double poll_s = 5.0;
   bool no_plots = false;
   bool quiet = false;
   cg::SlurmParams slurm;
@@ -95,7 +102,8 @@ int Finish(const cg::Campaign& c, const std::vector<cg::RunRecord>& records, con
   return 0;
 }
 
-int WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
+// the script and the run list; returns the script's path
+std::string WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
   std::error_code ec;
   const std::string tool = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec || tool.empty()) throw InputError("campaign: cannot find the beamguide executable (/proc/self/exe)");
@@ -109,9 +117,57 @@ int WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
   std::printf("wrote %s/campaign.sbatch: %zu runs in %d array tasks\n", out.c_str(), c.runs.size(),
               cg::TaskCount(c.runs.size(), o.slurm));
   std::printf("  the folder must be on a filesystem every node shares\n");
-  std::printf("  submit:  sbatch %s/campaign.sbatch\n", out.c_str());
-  std::printf("  collect: beamguide campaign %s --out %s --collect\n", o.campaign.c_str(), out.c_str());
-  return 0;
+  return out + "/campaign.sbatch";
+}
+
+// The array tasks that failed: by Slurm's accounting when it has any, else by
+// the results files their runs left (a task that died leaves runs missing).
+std::vector<std::pair<int, std::string>> FailedTasks(const cg::Campaign& c, const std::vector<cg::RunRecord>& records,
+                                     const std::string& job_id, const CampaignOptions& o) {
+  const int tasks = cg::TaskCount(c.runs.size(), o.slurm);
+  const auto states = ArrayTaskStates(job_id);
+  std::vector<std::pair<int, std::string>> failed;
+  for (int k = 0; k < tasks; ++k) {
+    std::string why;
+    if (states) {
+      const auto it = states->find(k);
+      why = it == states->end() ? "not in sacct" : it->second == "COMPLETED" ? "" : it->second;
+    } else {
+      const auto [first, last] = cg::ChunkRange(c.runs.size(), tasks, k);
+      std::size_t missing = 0;
+      for (std::size_t i = first; i < last && i < records.size(); ++i) missing += records[i].status == "missing";
+      if (missing) why = std::to_string(missing) + " runs left no results";
+    }
+    if (!why.empty()) failed.emplace_back(k, why);
+  }
+  return failed;
+}
+
+// submit, follow the job until it leaves the queue, then collect
+int RunOnSlurm(const cg::Campaign& c, const CampaignOptions& o) {
+  const std::string script = WriteSlurmJob(c, o);
+  const std::string collect = "beamguide campaign " + o.campaign + " --out " + Absolute(o.out) + " --collect";
+  if (o.no_submit) {
+    std::printf("  submit:  sbatch %s\n  collect: %s\n", script.c_str(), collect.c_str());
+    return 0;
+  }
+  const std::string job_id = SubmitBatch(script);
+  std::printf("submitted job %s\n", job_id.c_str());
+  std::fflush(stdout);
+  if (o.no_wait) {
+    std::printf("  follow:  squeue -j %s\n  collect: %s\n", job_id.c_str(), collect.c_str());
+    return 0;
+  }
+  WaitForJob(job_id, o.poll_s);
+  const auto records = cg::ReadRecords(c, o.out);
+  const auto failed = FailedTasks(c, records, job_id, o);
+  const int status = Finish(c, records, o);
+  for (const auto& [k, why] : failed) {
+    std::printf("  failed array task %d: %s (log: %s/slurm/task-%d.out)\n", k, why.c_str(), Absolute(o.out).c_str(), k);
+  }
+  std::printf("job %s: %zu of %d array tasks failed\n", job_id.c_str(), failed.size(),
+              cg::TaskCount(c.runs.size(), o.slurm));
+  return status;
 }
 
 int Run(CampaignOptions o) {
@@ -123,13 +179,17 @@ int Run(CampaignOptions o) {
     throw ConfigError("campaign: --task " + std::to_string(o.task) + " is not below --of " + std::to_string(o.of));
   }
   if (o.collect && o.task >= 0) throw ConfigError("campaign: --collect merges every task's runs; drop --task");
+  if ((o.no_submit || o.no_wait) && o.backend != "slurm") {
+    throw ConfigError("campaign: --no-submit and --no-wait need --backend slurm");
+  }
+  if (!(o.poll_s > 0)) throw ConfigError("campaign: --slurm-poll must be > 0 seconds");
   o.slurm.Validate();
   const int jobs = ThreadsOption(o.jobs, "campaign --jobs");
   const cg::Campaign c = cg::LoadCampaign(o.campaign);  // every key checked before anything runs
   PrepareOutputFolder(o.out, "campaign folder");
 
   if (o.collect) return Finish(c, cg::ReadRecords(c, o.out), o);
-  if (o.backend == "slurm" && o.task < 0) return WriteSlurmJob(c, o);
+  if (o.backend == "slurm" && o.task < 0) return RunOnSlurm(c, o);
 
   cg::RunnerOptions r;
   r.jobs = jobs;
@@ -154,13 +214,16 @@ const CommandRegistrar kCampaign(
       auto o = std::make_shared<CampaignOptions>();
       app.add_option("campaign", o->campaign, "Campaign YAML file (docs/campaigns.md)")->required()->check(CLI::ExistingFile);
       app.add_option("--out", o->out, "Campaign folder to write")->required();
-      app.add_option("--backend", o->backend, "local (worker threads here) or slurm (write an sbatch job array)")
+      app.add_option("--backend", o->backend, "local (worker threads here) or slurm (submit an sbatch job array, wait, collect)")
           ->capture_default_str();
       app.add_option("--jobs", o->jobs, "Worker threads (0: one per core)")->capture_default_str();
       app.add_flag("--resume", o->resume, "Skip runs complete with the same resolved config; rerun failed and missing ones");
       app.add_option("--task", o->task, "Run only chunk K (0-based) of --of N (what each Slurm array task runs)");
       app.add_option("--of", o->of, "The number of chunks of --task");
-      app.add_flag("--collect", o->collect, "Merge the run folders in --out into the tables, report and figures");
+      app.add_flag("--collect", o->collect, "Gather: merge the run folders in --out into the tables, report and figures");
+      app.add_flag("--no-submit", o->no_submit, "slurm: write the script only (submit it with sbatch yourself)");
+      app.add_flag("--no-wait", o->no_wait, "slurm: submit, print the job id and return (then --collect)");
+      app.add_option("--slurm-poll", o->poll_s, "slurm: seconds between squeue polls")->capture_default_str();
       app.add_flag("--no-plots", o->no_plots, "Do not draw the figures");
       app.add_flag("--quiet", o->quiet, "No progress on stderr");
       app.add_option("--slurm-tasks", o->slurm.tasks, "Array tasks (0: one per --slurm-runs-per-task runs)")

@@ -93,7 +93,7 @@ TEST(CampaignSlurm, ArrayTasksOneByOneThenCollectGiveTheLocalTable) {
                          log + " 2>&1").c_str()),
             0)
       << ReadText(log);
-  ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --backend slurm --slurm-runs-per-task 3 --no-plots", log), 0)
+  ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --backend slurm --no-submit --slurm-runs-per-task 3 --no-plots", log), 0)
       << ReadText(log);
   const std::string script = ReadText(dir + "/slurm/campaign.sbatch");
   EXPECT_NE(script.find("#SBATCH --array=0-2\n"), std::string::npos) << script;  // 8 runs, 3 per task
