@@ -29,6 +29,11 @@ add_test(NAME install.consumer
                  ${BEAMGUIDE_PYTHON})
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
 add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
+# a real one-node Slurm started by tests/slurm_fixture.sh: needs root and the
+# Slurm and munge packages, skips otherwise; `ctest -LE slurm` leaves it out
+add_test(NAME slurm.backend COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_backend_test.sh $<TARGET_FILE:beamguide>
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm.backend PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME layering.libraries_do_not_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/libraries_do_not_plot_test.sh ${PROJECT_SOURCE_DIR})
 
 # a detector written outside the project, scored on the frozen benchmark (README "Benchmark your own detector")
