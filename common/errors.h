@@ -39,6 +39,13 @@ inline std::string FormatValue(double value) {
   return buf;
 }
 
+// A piece of input quoted in a message: 'text', or its start and its length
+// when it is long (an error line must stay a line, whatever the file holds).
+inline std::string QuoteInput(const std::string& text, std::size_t max_chars = 60) {
+  if (text.size() <= max_chars) return "'" + text + "'";
+  return "'" + text.substr(0, max_chars) + "...' (" + std::to_string(text.size()) + " characters)";
+}
+
 // Runs `check`; a ConfigError it throws gets `prefix` (a file, a key path)
 // in front of its message.
 template <class F>

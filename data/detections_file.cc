@@ -88,7 +88,7 @@ class Reader {
     for (std::size_t i = 0; i < names.size(); ++i) {
       const std::string& n = names[i];
       if (std::find(known.begin(), known.end(), n) == known.end()) {
-        Fail("unknown column '" + n + "' (the columns are " + Joined(known) + ")");
+        Fail("unknown column " + QuoteInput(n) + " (the columns are " + Joined(known) + ")");
       }
       if (!column_.emplace(n, i).second) Fail("column '" + n + "' appears twice");
     }
@@ -122,12 +122,12 @@ class Reader {
     const std::string* file = Cell(cells, "file");
     if (!by_frame_) {
       const auto it = by_file_.find(*file);
-      if (it == by_file_.end()) Fail("file '" + *file + "' is not a frame of the dataset");
+      if (it == by_file_.end()) Fail("file " + QuoteInput(*file) + " is not a frame of the dataset");
       return it->second;
     }
     std::int64_t index = 0;
     const std::string& text = *Cell(cells, "frame");
-    if (!ParseInt64(text, index)) Fail("frame '" + text + "' is not an integer");
+    if (!ParseInt64(text, index)) Fail("frame " + QuoteInput(text) + " is not an integer");
     const auto it = by_index_.find(index);
     if (it == by_index_.end()) Fail("frame " + text + " is not in the dataset");
     if (file && !file->empty() && *file != frames_[it->second].file) {
@@ -141,7 +141,7 @@ class Reader {
     const std::string* cell = Cell(cells, name);
     if (!cell || cell->empty()) return std::nullopt;
     double v = 0.0;
-    if (!ParseDouble(*cell, v)) Fail(std::string(name) + " '" + *cell + "' is not a number");
+    if (!ParseDouble(*cell, v)) Fail(std::string(name) + " " + QuoteInput(*cell) + " is not a number");
     if (finite && !std::isfinite(v)) Fail(std::string(name) + " is " + *cell + " on a found frame (must be finite)");
     return v;
   }
@@ -149,7 +149,7 @@ class Reader {
   vision::SpotMeasurement Answer(const std::vector<std::string>& cells) const {
     bool found = false;
     const std::string& flag = *Cell(cells, "found");
-    if (!ParseFlag(flag, found)) Fail("found '" + flag + "' is not 0 or 1");
+    if (!ParseFlag(flag, found)) Fail("found " + QuoteInput(flag) + " is not 0 or 1");
     vision::SpotMeasurement m;
     m.status = found ? vision::SpotStatus::kFound : vision::SpotStatus::kNoSpot;
     // a frame without a spot may leave its numbers empty or NaN; they must still be numbers

@@ -8,9 +8,11 @@
 #include <opencv2/videoio/registry.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <cctype>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -120,6 +122,18 @@ cv::Mat ReadImage(const std::string& path, std::string& reason) {
   if (PngHeaderSize(path, w, h) && !vision::ImageSizeIsSupported(w, h)) {
     reason = "the PNG header claims " + SizeText(static_cast<long long>(w), static_cast<long long>(h)) +
              " pixels, beyond the supported " + SupportedSizeText();
+    return {};
+  }
+  // a file that cannot be opened (permissions, a folder) is not a corrupt image
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    reason = "is a folder, not an image file";
+    return {};
+  }
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    reason = std::string("cannot open the file (") + std::strerror(errno) + ")";
     return {};
   }
   cv::Mat img;
@@ -254,14 +268,14 @@ class DatasetSource final : public FrameSource {
     FrameRecord rec;
     rec.line = line_;
     auto bad_cell = [&](std::size_t i) {
-      Bad(where + ": column '" + CoreColumns()[i] + "' cannot be read ('" + cells[i] + "')");
+      Bad(where + ": column '" + CoreColumns()[i] + "' cannot be read (" + QuoteInput(cells[i]) + ")");
       return false;
     };
     // time and truth are measured quantities: nan or inf would poison every statistic
     auto read_finite = [&](std::size_t i, double& value) {
       if (!ParseDouble(cells[i], value)) return bad_cell(i);
       if (std::isfinite(value)) return true;
-      Bad(where + ": column '" + CoreColumns()[i] + "' is not a finite number ('" + cells[i] + "')");
+      Bad(where + ": column '" + CoreColumns()[i] + "' is not a finite number (" + QuoteInput(cells[i]) + ")");
       return false;
     };
     if (!ParseInt64(cells[0], rec.frame.index)) return bad_cell(0);

@@ -2,6 +2,8 @@
 // folders, globs, videos and the real frames in data/samples/realdata.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -93,6 +95,47 @@ TEST(DatasetReader, CorruptFrame) {
   std::int64_t n = 0;
   EXPECT_EQ(ErrorOf(dir, &n, true), "");
   EXPECT_EQ(n, 4);
+}
+
+// A frame that cannot be opened is said to be so, with the system's reason,
+// not called corrupt. Root reads any file, so this can be tested only as a user.
+TEST(DatasetReader, UnreadableFrameIsNotCalledCorrupt) {
+  const std::string dir = MakeDataset("unreadable");
+  const fs::path f = fs::path(dir) / "frames/000002.png";
+  fs::permissions(f, fs::perms::none);
+  std::FILE* probe = std::fopen(f.c_str(), "rb");
+  if (probe) {
+    std::fclose(probe);
+    fs::permissions(f, fs::perms::owner_read | fs::perms::owner_write);
+    GTEST_SKIP() << "running as a user who reads any file (root)";
+  }
+  const std::string e = ErrorOf(dir);
+  fs::permissions(f, fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_NE(e.find("000002.png"), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot open the file (Permission denied)"), std::string::npos) << e;
+  EXPECT_EQ(e.find("corrupt"), std::string::npos) << e;
+}
+
+// A folder where a frame should be is not a corrupt image either.
+TEST(DatasetReader, FolderInPlaceOfAFrame) {
+  const std::string dir = MakeDataset("folderframe");
+  const fs::path f = fs::path(dir) / "frames/000002.png";
+  fs::remove(f);
+  fs::create_directory(f);
+  const std::string e = ErrorOf(dir);
+  EXPECT_NE(e.find("000002.png"), std::string::npos) << e;
+  EXPECT_EQ(e.find("corrupt"), std::string::npos) << e;
+}
+
+// A huge cell is quoted by its start and its length: the message stays one short line.
+TEST(DatasetReader, HugeCellIsNotEchoedWhole) {
+  const std::string dir = MakeDataset("hugecell");
+  const fs::path csv = fs::path(dir) / "frames.csv";
+  Edit(csv, "\n2,", "\n2" + std::string(5 << 20, 'x') + ",");
+  const std::string e = ErrorOf(dir);
+  EXPECT_NE(e.find("column 'index' cannot be read ('2xxxx"), std::string::npos) << e.substr(0, 300);
+  EXPECT_NE(e.find("(5242881 characters)"), std::string::npos) << e.substr(0, 300);
+  EXPECT_LT(e.size(), 400u);
 }
 
 TEST(DatasetReader, WrongSizeFrame) {
