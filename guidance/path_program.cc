@@ -13,9 +13,6 @@ namespace beamguide::guidance {
 
 namespace {
 
-constexpr double kNotGiven = -1.0;  // builders: the program's limit, like 0
-
-
 // distance, speed and acceleration along the path at time tau into the motion
 struct PathState {
   double s = 0.0, v = 0.0, a = 0.0;
@@ -113,7 +110,7 @@ PathProgram::PathProgram(const Eigen::Vector2d& start_W, double max_speed_m_per_
 }
 
 double PathProgram::ResolveSpeed(double requested, const std::string& key) const {
-  if (requested == kNotGiven || requested == 0.0) return max_speed_;
+  if (requested == 0.0) return max_speed_;  // 0: the program's limit
   RequireNonNegative(requested, key);
   if (max_speed_ > 0.0 && requested > max_speed_ * (1.0 + 1e-12)) {
     throw ConfigError(key + " (" + std::to_string(requested) + ") exceeds max_speed_m_per_s (" +
@@ -123,7 +120,7 @@ double PathProgram::ResolveSpeed(double requested, const std::string& key) const
 }
 
 double PathProgram::ResolveAccel(double requested, const std::string& key) const {
-  if (requested == kNotGiven || requested == 0.0) return max_accel_;
+  if (requested == 0.0) return max_accel_;
   RequireNonNegative(requested, key);
   if (max_accel_ > 0.0 && requested > max_accel_ * (1.0 + 1e-12)) {
     throw ConfigError(key + " (" + std::to_string(requested) + ") exceeds max_accel_m_per_s2 (" +

@@ -27,12 +27,7 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
   for (const auto& d : s.disturbances) {
     if (d.type != "impulse") forces.push_back(d);
   }
-  if (forces.empty()) return;
-  for (const auto& d : forces) {
-    if (d.frame != forces.front().frame) {
-      throw ConfigError(s.source + ": disturbances: step and sine forces must all use the same frame");
-    }
-  }
+  if (forces.empty()) return;  // one frame for all of them: Scenario::Validate checks it
   plant.SetTipForceFunction(
       [forces](double t) {
         Eigen::Vector2d f = Eigen::Vector2d::Zero();
