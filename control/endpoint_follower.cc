@@ -19,6 +19,13 @@ void EndpointFollower::Params::Validate() const {
   RequireNonNegative(damping_gain_y_per_s, "follower.damping_gain_y_per_s");
   RequirePositive(mode_hz, "follower.mode_hz");
   RequirePositive(bandpass_q, "follower.bandpass_q");
+  RequireNonNegative(schedule_design_resonance_hz, "follower.schedule_design_resonance_hz");
+  RequireNonNegative(schedule_resonance_hz, "follower.schedule_resonance_hz");
+  if ((schedule_design_resonance_hz > 0.0) != (schedule_resonance_hz > 0.0)) {
+    throw ConfigError("follower.schedule_design_resonance_hz and follower.schedule_resonance_hz go together: both 0 "
+                      "(no scaling) or both positive (got " + FormatValue(schedule_design_resonance_hz) + " and " +
+                      FormatValue(schedule_resonance_hz) + ")");
+  }
   RequireNonNegative(dither1_rad_s, "follower.dither1_rad_s");
   RequireNonNegative(dither2_rad_s, "follower.dither2_rad_s");
   RequirePositive(dither_hz, "follower.dither_hz");
@@ -42,14 +49,33 @@ void RequireBelowRate(double hz, double fraction, double period_s, const char* k
 }  // namespace
 
 void EndpointFollower::Params::ValidateFor(double period_s) const {
+  // the frequencies the law runs at, after the schedule
+  const Params a = Scheduled();
   RequireBelowRate(feedforward_inverse_mode_hz, 0.2, period_s, "follower.feedforward_inverse_mode_hz");
   RequireBelowRate(feedforward_inverse_rolloff_hz, 0.45, period_s, "follower.feedforward_inverse_rolloff_hz");
-  RequireBelowRate(mode_hz, 0.45, period_s, "follower.mode_hz");
+  RequireBelowRate(a.mode_hz, 0.45, period_s, "follower.mode_hz (scheduled)");
   RequireBelowRate(dither_hz, 0.5, period_s, "follower.dither_hz");
+}
+
+double EndpointFollower::Params::ScheduleRatio() const {
+  return schedule_design_resonance_hz > 0.0 ? schedule_resonance_hz / schedule_design_resonance_hz : 1.0;
+}
+
+EndpointFollower::Params EndpointFollower::Params::Scheduled() const {
+  const double r = ScheduleRatio();
+  Params a = *this;
+  a.kp_y_per_s = r * kp_y_per_s;
+  a.ki_y_per_s2 = r * r * ki_y_per_s2;
+  a.damping_gain_y_per_s = r * damping_gain_y_per_s;
+  a.mode_hz = r * mode_hz;
+  a.schedule_design_resonance_hz = 0.0;
+  a.schedule_resonance_hz = 0.0;
+  return a;
 }
 
 EndpointFollower::EndpointFollower(const Params& params, const NominalModel& model)
     : params_((params.Validate(), model.Validate(), params.ValidateFor(model.period_s), params)),
+      applied_(params.Scheduled()),
       model_(model),
       encoder2_(model.encoder2),
       table_(model.encoder2.counts_per_rev) {
@@ -61,20 +87,20 @@ void EndpointFollower::Reset() {
   previous_qd_.setZero();
   deflection_.setZero();
   tick_ = 0;
-  bandpass_x_ = Biquad::BandPass(params_.mode_hz, params_.bandpass_q, model_.period_s);
+  bandpass_x_ = Biquad::BandPass(applied_.mode_hz, applied_.bandpass_q, model_.period_s);
   bandpass_y_ = bandpass_x_;
   feedforward_inverse_y_ = Biquad();
-  if (params_.feedforward_inverse_mode_hz > 0.0) {
-    const double w = 2.0 * M_PI * params_.feedforward_inverse_mode_hz;
-    const double wf = 2.0 * M_PI * params_.feedforward_inverse_rolloff_hz;
-    feedforward_inverse_y_ = Biquad::Bilinear(1.0, 2.0 * params_.feedforward_inverse_damping * w, w * w,
+  if (applied_.feedforward_inverse_mode_hz > 0.0) {
+    const double w = 2.0 * M_PI * applied_.feedforward_inverse_mode_hz;
+    const double wf = 2.0 * M_PI * applied_.feedforward_inverse_rolloff_hz;
+    feedforward_inverse_y_ = Biquad::Bilinear(1.0, 2.0 * applied_.feedforward_inverse_damping * w, w * w,
                                               w * w / (wf * wf), 2.0 * w * w / wf, w * w,
-                                              params_.feedforward_inverse_mode_hz, model_.period_s);
+                                              applied_.feedforward_inverse_mode_hz, model_.period_s);
   }
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {
-  const Params& p = params_;
+  const Params& p = applied_;
   const Eigen::Vector2d e = in.offset_valid ? in.offset_T_m : Eigen::Vector2d::Zero();
 
   // tool-frame law, per axis
@@ -144,11 +170,12 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
 
 std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, double period_s, int axis,
                                               double frequency_hz) {
-  const double kp = axis == 0 ? p.kp_x_per_s : p.kp_y_per_s;
-  const double ki = axis == 0 ? p.ki_x_per_s2 : p.ki_y_per_s2;
-  const double g = axis == 0 ? p.damping_gain_x_per_s : p.damping_gain_y_per_s;
+  const EndpointFollower::Params a = p.Scheduled();
+  const double kp = axis == 0 ? a.kp_x_per_s : a.kp_y_per_s;
+  const double ki = axis == 0 ? a.ki_x_per_s2 : a.ki_y_per_s2;
+  const double g = axis == 0 ? a.damping_gain_x_per_s : a.damping_gain_y_per_s;
   const std::complex<double> z1 = std::polar(1.0, -2.0 * M_PI * frequency_hz * period_s);  // z^-1
-  const std::complex<double> bandpass = Biquad::BandPass(p.mode_hz, p.bandpass_q, period_s).Response(frequency_hz, period_s);
+  const std::complex<double> bandpass = Biquad::BandPass(a.mode_hz, a.bandpass_q, period_s).Response(frequency_hz, period_s);
   return kp + ki * period_s * z1 / (1.0 - z1) - g * bandpass;
 }
 

@@ -30,6 +30,18 @@
 // FollowerFeedbackResponse below is this law's own response), see
 // sim/loop/scenarios/endpoint_control.yaml and docs/flexible_axis.md.
 //
+// Frequency scaling (flexible axis). A heavier payload lowers the arm's
+// resonance but leaves its shape (tool speed -> tip speed is 1 at low
+// frequency, the same peak and damping): H'(s) = H(s / r). The feedback law
+// C'(s) = r C(s / r) (kp_y, g_y and the band-pass centre times r, ki_y times
+// r^2) then gives the same loop L'(s) = L(s / r), with the same margins, at
+// any r. (The feed-forward inverse is a model of the plant, not part of the
+// loop: it stays at the resonance it is given.) The gains are stated for a design resonance
+// (schedule_design_resonance_hz, the arm they were tuned on) and applied at
+// schedule_resonance_hz: r = the ratio. A law scaled to a resonance BELOW the
+// plant's is safe (margins grow), above it is not, so a controller that does
+// not know its payload is scaled to the lowest resonance it may meet.
+//
 // Dither: with the beam still, the drive's Coulomb friction sticks and the
 // linear design does not apply. An optional zero-mean sine (dither1/2_rad_s at
 // dither_hz, well above the modes, ramped in over dither_ramp_s so that its
@@ -77,6 +89,9 @@ class EndpointFollower {
     double damping_gain_y_per_s = 0.0;
     double mode_hz = 6.0;                // band-pass centre: the link's first mode
     double bandpass_q = 1.0;
+    // Frequency scaling of the flexible axis' law (header comment); 0: off.
+    double schedule_design_resonance_hz = 0.0;  // the resonance the y gains were designed for
+    double schedule_resonance_hz = 0.0;         // the resonance they are applied at
     // Dither against stiction: a zero-mean sine added to each joint's speed
     // reference after the limits (0: none). See the header comment.
     double dither1_rad_s = 0.0;
@@ -102,6 +117,8 @@ class EndpointFollower {
       v("damping_gain_y_per_s", damping_gain_y_per_s);
       v("mode_hz", mode_hz);
       v("bandpass_q", bandpass_q);
+      v("schedule_design_resonance_hz", schedule_design_resonance_hz);
+      v("schedule_resonance_hz", schedule_resonance_hz);
       v("dither1_rad_s", dither1_rad_s);
       v("dither2_rad_s", dither2_rad_s);
       v("dither_hz", dither_hz);
@@ -112,6 +129,11 @@ class EndpointFollower {
     void Validate() const;
     // The frequencies the control cycle can represent (below its Nyquist rate).
     void ValidateFor(double period_s) const;
+    // r = schedule_resonance_hz / schedule_design_resonance_hz (1 when off).
+    double ScheduleRatio() const;
+    // These gains with the flexible axis' law scaled by ScheduleRatio()
+    // (the schedule keys then off): the law Step() runs.
+    Params Scheduled() const;
   };
 
   struct Input {
@@ -139,11 +161,13 @@ class EndpointFollower {
   void Reset();
   // Bumpless transfer: start from the speed the previous law was sending.
   void SetPreviousOutput(const Eigen::Vector2d& qd_rad_s) { previous_qd_ = qd_rad_s; }
-  const Params& params() const { return params_; }
+  const Params& params() const { return params_; }  // as given
+  const Params& applied() const { return applied_; }  // after the schedule
   Eigen::Vector2d integral_m() const { return integral_m_; }
 
  private:
   Params params_;
+  Params applied_;
   NominalModel model_;
   Encoder encoder2_;
   TrigTable table_;
@@ -159,7 +183,8 @@ class EndpointFollower {
 // The linear part of the law on one tool axis (0 = x, 1 = y), from the error
 // e_i to the commanded tool velocity v_i at frequency f, as the digital law
 // computes it: kp + ki T z^-1 / (1 - z^-1) - g BP(z). No limits, no
-// feed-forward. For loop design on a measured plant (sim/loop/identify.h).
+// feed-forward, after the schedule. For loop design on a measured plant
+// (sim/loop/identify.h).
 std::complex<double> FollowerFeedbackResponse(const EndpointFollower::Params& p, double period_s, int axis,
                                               double frequency_hz);
 

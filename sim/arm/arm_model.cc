@@ -307,6 +307,19 @@ ArmModel BuildArmModel(const ArmPlant::Params& p) {
   return m;
 }
 
+ArmModel WithExtraTipMass(const ArmPlant::Params& p, const ArmModel& m, double extra_tip_mass_kg) {
+  const double tip_mass = m.derived.tip_mass_kg + extra_tip_mass_kg;
+  if (!std::isfinite(extra_tip_mass_kg) || !(tip_mass > 0.0)) {
+    throw ConfigError("a payload of " + Num(extra_tip_mass_kg) + " kg would leave the tip with " + Num(tip_mass) +
+                      " kg (it has " + Num(m.derived.tip_mass_kg) + " kg)");
+  }
+  ArmModel out = m;
+  out.derived = ArmPlant::Derived{};  // AnalyseModes appends the mode lists
+  AnalyseModes(p, tip_mass, out);
+  CheckStep(p, Linearise(p, out), out.derived);
+  return out;
+}
+
 std::shared_ptr<const ArmModel> SharedArmModel(const ArmPlant::Params& p) {
   constexpr std::size_t kEntries = 16;  // most recently used first
   static std::mutex mutex;

@@ -35,6 +35,12 @@ struct ArmModel {
 // Checks every field, calibrates and checks the step; throws ConfigError naming the key.
 ArmModel BuildArmModel(const ArmPlant::Params& p);
 
+// The same arm carrying extra_tip_mass_kg more at the tip (a payload picked
+// up or, negative, put down): the chain, modes and modal damping redone for
+// the new tip; the step limit re-checked. ConfigError if the tip mass would
+// not stay positive.
+ArmModel WithExtraTipMass(const ArmPlant::Params& p, const ArmModel& m, double extra_tip_mass_kg);
+
 // BuildArmModel through a small cache keyed by every field's bits, so that
 // Params::Validate() at load and the plant's construction build it once.
 std::shared_ptr<const ArmModel> SharedArmModel(const ArmPlant::Params& p);

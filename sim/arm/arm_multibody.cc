@@ -4,6 +4,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLink.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace beamguide::sim {
 
@@ -19,6 +20,19 @@ struct ArmMultibody::Impl {
 
   bool Locked(int j) const { return j < 2 && locked[static_cast<size_t>(j)]; }
 };
+
+namespace {
+
+// Bullet wants all three principal moments; the planar arm only uses izz.
+btVector3 LinkInertia(const ChainBody& b) {
+  return btVector3(std::max(1e-9, 0.01 * b.izz_kg_m2), std::max(1e-9, b.izz_kg_m2), std::max(1e-9, b.izz_kg_m2));
+}
+
+btVector3 ParentComToPivot(const PlanarChain& chain, int j) {
+  return j == 0 ? btVector3(0.0, 0.0, 0.0) : btVector3(chain.body(j - 1).length_m - chain.body(j - 1).com_m, 0.0, 0.0);
+}
+
+}  // namespace
 
 ArmMultibody::ArmMultibody(const PlanarChain& chain, const std::array<bool, 2>& locked,
                            const std::array<double, 2>& q0_rad)
@@ -38,9 +52,8 @@ ArmMultibody::ArmMultibody(const PlanarChain& chain, const std::array<bool, 2>& 
   const btVector3 z(0.0, 0.0, 1.0);
   for (int j = 0; j < n; ++j) {
     const ChainBody& b = chain.body(j);
-    const btVector3 inertia(std::max(1e-9, 0.01 * b.izz_kg_m2), std::max(1e-9, b.izz_kg_m2), std::max(1e-9, b.izz_kg_m2));
-    const btVector3 parent_com_to_pivot =
-        j == 0 ? btVector3(0.0, 0.0, 0.0) : btVector3(chain.body(j - 1).length_m - chain.body(j - 1).com_m, 0.0, 0.0);
+    const btVector3 inertia = LinkInertia(b);
+    const btVector3 parent_com_to_pivot = ParentComToPivot(chain, j);
     const btVector3 pivot_to_com(b.com_m, 0.0, 0.0);
     if (s.Locked(j)) {
       const btQuaternion rot(z, -(b.joint_offset_rad + s.q_lock[static_cast<size_t>(j)]));
@@ -81,6 +94,21 @@ void ArmMultibody::Step(const Eigen::VectorXd& tau, double h) {
   s.mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(h, s.scratch_r, s.scratch_v, s.scratch_m, false, false,
                                                              false);
   s.mb->stepPositionsMultiDof(h);
+}
+
+void ArmMultibody::SetInertias(const PlanarChain& chain) {
+  Impl& s = *impl_;
+  if (chain.size() != s.n) throw std::logic_error("ArmMultibody::SetInertias: a chain of another size");
+  for (int j = 0; j < s.n; ++j) {
+    const ChainBody& b = chain.body(j);
+    if (b.length_m != s.chain.body(j).length_m) throw std::logic_error("ArmMultibody::SetInertias: a body changed length");
+    btMultibodyLink& link = s.mb->getLink(j);
+    link.m_mass = b.mass_kg;
+    link.m_inertiaLocal = LinkInertia(b);
+    link.m_dVector = btVector3(b.com_m, 0.0, 0.0);  // this pivot to this centre of mass
+    link.m_eVector = ParentComToPivot(chain, j);
+  }
+  s.chain = chain;
 }
 
 Eigen::Vector2d ArmMultibody::TipPosition() const {

@@ -31,6 +31,9 @@ class ArmMultibody {
   void Step(const Eigen::VectorXd& tau, double h);
   // The distal end of the last body, from Bullet's own link transform.
   Eigen::Vector2d TipPosition() const;
+  // New masses, inertias and centres of mass (same bodies, same lengths, the
+  // joint state kept): a payload taken up or put down while the arm runs.
+  void SetInertias(const PlanarChain& chain);
 
  private:
   struct Impl;

@@ -48,7 +48,7 @@ Drive::Params DriveParams(const ArmPlant::Params& p, const ArmModel& m, int j) {
 struct ArmPlant::Impl {
   Params p;
   std::shared_ptr<const ArmModel> model;
-  const ArmModel& m;
+  const ArmModel* mp;  // *model; replaced when a payload changes the tip
   int n = 0;  // chain coordinates: q1, q2, N hinges
   std::array<bool, 2> locked{};
   std::array<Drive, 2> drives;
@@ -72,7 +72,7 @@ struct ArmPlant::Impl {
   explicit Impl(const Params& params)
       : p(params),
         model(SharedArmModel(params)),
-        m(*model),
+        mp(model.get()),
         locked{params.joint1.locked, params.joint2.locked},
         // the motor side starts centred in the backlash: true angle = motor + offset
         drives{Drive(DriveParams(params, *model, 0), params.initial_q1_rad),
@@ -80,7 +80,7 @@ struct ArmPlant::Impl {
         body(model->chain, locked, {params.initial_q1_rad, params.initial_q2_rad}),
         enc1(params.joint1.encoder),
         enc2(params.joint2.encoder) {
-    n = m.chain.size();
+    n = mp->chain.size();
     q = Eigen::VectorXd::Zero(n);
     qd = Eigen::VectorXd::Zero(n);
     tau = Eigen::VectorXd::Zero(n);
@@ -99,20 +99,20 @@ struct ArmPlant::Impl {
     // tip disturbance
     Eigen::Vector2d f_W = Eigen::Vector2d::Zero();
     if (f_const.squaredNorm() > 0.0 || f_fn || impulse_pending) {
-      const double a_end = m.chain.EndAngle(q);
+      const double a_end = mp->chain.EndAngle(q);
       f_W += ToWorld(f_const, f_const_frame, a_end);
       if (f_fn) f_W += ToWorld(f_fn(t), f_fn_frame, a_end);
       if (impulse_pending) {
         f_W += ToWorld(impulse / h, impulse_frame, a_end);
         impulse_pending = false;
       }
-      if (f_W.squaredNorm() > 0.0) tau += m.chain.EndForceToJointTorques(q, f_W);
+      if (f_W.squaredNorm() > 0.0) tau += mp->chain.EndForceToJointTorques(q, f_W);
     }
     last_force_W = f_W;
 
     // bending springs and modal damping on the hinge coordinates
-    const int ns = m.segments;
-    tau.tail(ns) -= m.hinge_k * q.tail(ns) + m.flex_damping * qd.tail(ns);
+    const int ns = mp->segments;
+    tau.tail(ns) -= mp->hinge_k * q.tail(ns) + mp->flex_damping * qd.tail(ns);
 
     // motors, transmissions, from the link state at the step start
     for (int j = 0; j < 2; ++j) {
@@ -167,6 +167,13 @@ void ArmPlant::ApplyTipImpulse(const Eigen::Vector2d& impulse_n_s, ForceFrame fr
   impl_->impulse_pending = true;
 }
 
+void ArmPlant::AddTipMass(double mass_kg) {
+  Impl& s = *impl_;
+  s.model = std::make_shared<const ArmModel>(WithExtraTipMass(s.p, *s.mp, mass_kg));
+  s.mp = s.model.get();
+  s.body.SetInertias(s.mp->chain);
+}
+
 void ArmPlant::Step() { impl_->Step(); }
 
 void ArmPlant::Advance(double duration_s) {
@@ -196,12 +203,12 @@ ArmState ArmPlant::State() const {
   // the true tip, and where it would be with a rigid link 2 at the same joint angles
   std::vector<Eigen::Vector2d> hinges;
   std::vector<double> angles;
-  s.m.chain.Kinematics(s.q, &hinges, &angles);
+  s.mp->chain.Kinematics(s.q, &hinges, &angles);
   const Eigen::Vector2d p_tip = hinges.back();
   const double a_tip = angles.back();
   Eigen::VectorXd q_rigid = s.q;
-  q_rigid.tail(s.m.segments).setZero();
-  out.p_WT_rigid = s.m.chain.EndPoint(q_rigid);
+  q_rigid.tail(s.mp->segments).setZero();
+  out.p_WT_rigid = s.mp->chain.EndPoint(q_rigid);
   const double a_hub = angles[1];
   const Eigen::Vector2d y_rigid(-std::sin(a_hub), std::cos(a_hub));
   out.tip_deflection_m = (p_tip - out.p_WT_rigid).dot(y_rigid);
@@ -217,8 +224,8 @@ ArmState ArmPlant::State() const {
 ArmPlant::Energy ArmPlant::ComputeEnergy() const {
   const Impl& s = *impl_;
   Energy e;
-  e.link_kinetic_j = s.m.chain.KineticEnergy(s.q, s.qd);
-  e.bending_j = 0.5 * s.m.hinge_k * s.q.tail(s.m.segments).squaredNorm();
+  e.link_kinetic_j = s.mp->chain.KineticEnergy(s.q, s.qd);
+  e.bending_j = 0.5 * s.mp->hinge_k * s.q.tail(s.mp->segments).squaredNorm();
   for (int j = 0; j < 2; ++j) {
     if (s.locked[static_cast<size_t>(j)]) continue;
     e.motor_kinetic_j += s.drives[static_cast<size_t>(j)].MotorKineticEnergy();
@@ -228,10 +235,10 @@ ArmPlant::Energy ArmPlant::ComputeEnergy() const {
   return e;
 }
 
-Eigen::VectorXd ArmPlant::FlexAngles() const { return impl_->q.tail(impl_->m.segments); }
+Eigen::VectorXd ArmPlant::FlexAngles() const { return impl_->q.tail(impl_->mp->segments); }
 
 Eigen::VectorXd ArmPlant::ModalCoordinates() const {
-  return impl_->m.flex_modes.transpose() * (impl_->m.flex_mass * FlexAngles());
+  return impl_->mp->flex_modes.transpose() * (impl_->mp->flex_mass * FlexAngles());
 }
 
 Eigen::Vector2d ArmPlant::TipPositionFromBullet() const { return impl_->body.TipPosition(); }
@@ -239,6 +246,6 @@ Eigen::Vector2d ArmPlant::TipPositionFromBullet() const { return impl_->body.Tip
 double ArmPlant::step_s() const { return impl_->p.step_s; }
 std::int64_t ArmPlant::steps() const { return impl_->step; }
 const ArmPlant::Params& ArmPlant::params() const { return impl_->p; }
-const ArmPlant::Derived& ArmPlant::derived() const { return impl_->m.derived; }
+const ArmPlant::Derived& ArmPlant::derived() const { return impl_->mp->derived; }
 
 }  // namespace beamguide::sim

@@ -275,6 +275,11 @@ class ArmPlant {
   void ClearTipForces();
   // Impulse (N s) delivered over the next step.
   void ApplyTipImpulse(const Eigen::Vector2d& impulse_n_s, ForceFrame frame);
+  // A payload taken up at the tip (negative: put down), from the next step:
+  // the tip's mass, inertia about the joints, modes and modal damping change;
+  // the state is kept (the mass moves with the tip). derived() then describes
+  // the arm with it. ConfigError if the tip mass would not stay positive.
+  void AddTipMass(double mass_kg);
 
   void Step();
   // A whole number of steps; throws ConfigError if duration_s is not one.

@@ -25,7 +25,7 @@ ForceFrame FrameOf(const std::string& f) { return f == "world" ? ForceFrame::kWo
 void InstallForces(const Scenario& s, ArmPlant& plant) {
   std::vector<Disturbance> forces;
   for (const auto& d : s.disturbances) {
-    if (d.type != "impulse") forces.push_back(d);
+    if (d.is_force()) forces.push_back(d);
   }
   if (forces.empty()) return;  // one frame for all of them: Scenario::Validate checks it
   plant.SetTipForceFunction(
@@ -41,24 +41,29 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
       FrameOf(forces.front().frame));
 }
 
-// Impulses in time order, each applied in the physics step that contains it.
+// Impulses and payload changes in time order, each applied in the physics
+// step that contains it.
 class ImpulseSchedule {
  public:
   explicit ImpulseSchedule(const std::vector<Disturbance>& all) {
     for (const auto& d : all) {
-      if (d.type == "impulse") impulses_.push_back(&d);
+      if (!d.is_force()) events_.push_back(&d);
     }
-    std::stable_sort(impulses_.begin(), impulses_.end(), [](auto* a, auto* b) { return a->time_s < b->time_s; });
+    std::stable_sort(events_.begin(), events_.end(), [](auto* a, auto* b) { return a->time_s < b->time_s; });
   }
   void ApplyBefore(double t_end_s, ArmPlant& plant) {
-    while (next_ < impulses_.size() && impulses_[next_]->time_s < t_end_s) {
-      const Disturbance& d = *impulses_[next_++];
-      plant.ApplyTipImpulse(Vec(d.impulse_n_s), FrameOf(d.frame));
+    while (next_ < events_.size() && events_[next_]->time_s < t_end_s) {
+      const Disturbance& d = *events_[next_++];
+      if (d.type == "payload") {
+        plant.AddTipMass(d.mass_kg);
+      } else {
+        plant.ApplyTipImpulse(Vec(d.impulse_n_s), FrameOf(d.frame));
+      }
     }
   }
 
  private:
-  std::vector<const Disturbance*> impulses_;
+  std::vector<const Disturbance*> events_;
   std::size_t next_ = 0;
 };
 
@@ -100,7 +105,9 @@ class ClosedLoop {
   RunResult Run(const std::function<void(double)>& progress) {
     RunResult result;
     for (const auto& d : s_.disturbances) {
-      result.events.push_back({d.time_s, "disturbance", d.type + " in the " + d.frame + " frame"});
+      result.events.push_back({d.time_s, "disturbance",
+                               d.type == "payload" ? "payload of " + FormatValue(d.mass_kg) + " kg at the tip"
+                                                   : d.type + " in the " + d.frame + " frame"});
     }
     const std::int64_t ticks = static_cast<std::int64_t>(std::llround(s_.duration_s / s_.control_period_s));
     result.samples.reserve(static_cast<std::size_t>(ticks / s_.log.decimate + 1));

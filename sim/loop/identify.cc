@@ -233,12 +233,18 @@ void WriteFrequencyResponse(const std::string& dir, const Scenario& s, const Fre
   j["amplitude_m_s"] = r.params.amplitude_m_s;
   j["bias_speed_m_s"] = r.params.bias_speed_m_s;
   j["delay_s"] = r.delay_s;
-  j["follower"] = {{"kp_per_s", r.params.axis == 0 ? s.controller.follower.kp_x_per_s : s.controller.follower.kp_y_per_s},
-                   {"ki_per_s2", r.params.axis == 0 ? s.controller.follower.ki_x_per_s2 : s.controller.follower.ki_y_per_s2},
-                   {"damping_gain_per_s",
-                    r.params.axis == 0 ? s.controller.follower.damping_gain_x_per_s : s.controller.follower.damping_gain_y_per_s},
-                   {"mode_hz", s.controller.follower.mode_hz},
-                   {"bandpass_q", s.controller.follower.bandpass_q}};
+  {
+    // the law as it runs: after the flexible axis' frequency scaling
+    const control::EndpointFollower::Params& given = s.controller.follower;
+    const control::EndpointFollower::Params f = given.Scheduled();
+    const bool x = r.params.axis == 0;
+    j["follower"] = {{"kp_per_s", x ? f.kp_x_per_s : f.kp_y_per_s},
+                     {"ki_per_s2", x ? f.ki_x_per_s2 : f.ki_y_per_s2},
+                     {"damping_gain_per_s", x ? f.damping_gain_x_per_s : f.damping_gain_y_per_s},
+                     {"mode_hz", f.mode_hz},
+                     {"bandpass_q", f.bandpass_q},
+                     {"schedule_ratio", given.ScheduleRatio()}};
+  }
   j["resonance_hz"] = m.resonance_hz;
   j["resonance_gain"] = m.resonance_gain;
   j["fit"] = {{"frequency_hz", r.fit.frequency_hz},

@@ -48,7 +48,7 @@ PaperFacts CollectPaperFacts(const std::vector<PaperRun>& runs) {
   f["joint_encoder_counts"] =
       OneOrBoth(joint.arm.plant.joint1.encoder.counts_per_rev, joint.arm.plant.joint2.encoder.counts_per_rev);
   f["settle_band_mm"] = Num(joint.metrics.settle_band_m * 1e3);
-  f["notch_hz"] = Num(endpoint.controller.follower.mode_hz);
+  f["notch_hz"] = Num(endpoint.controller.follower.Scheduled().mode_hz);
   f["notch_q"] = Num(endpoint.controller.follower.bandpass_q);
   f["dither_hz"] = Num(endpoint.controller.follower.dither_hz);
   f["load_n"] = Num(LoadForceN(load));

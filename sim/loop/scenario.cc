@@ -10,8 +10,8 @@
 namespace beamguide::sim {
 
 void Disturbance::Validate() const {
-  if (type != "impulse" && type != "step" && type != "sine") {
-    throw ConfigError("disturbances.type must be impulse, step or sine (got '" + type + "')");
+  if (type != "impulse" && type != "step" && type != "sine" && type != "payload") {
+    throw ConfigError("disturbances.type must be impulse, step, sine or payload (got '" + type + "')");
   }
   if (frame != "tool" && frame != "world") {
     throw ConfigError("disturbances.frame must be tool or world (got '" + frame + "')");
@@ -22,7 +22,11 @@ void Disturbance::Validate() const {
   for (double x : force_n) RequireFinite(x, "disturbances.force_n");
   for (double x : amplitude_n) RequireFinite(x, "disturbances.amplitude_n");
   RequirePositive(frequency_hz, "disturbances.frequency_hz");
+  RequireFinite(mass_kg, "disturbances.mass_kg");
+  if (type == "payload" && mass_kg == 0.0) throw ConfigError("disturbances.mass_kg: a payload needs a mass (got 0)");
 }
+
+bool Disturbance::is_force() const { return type == "step" || type == "sine"; }
 
 void SensorSetup::Validate() const {
   try {
@@ -78,10 +82,26 @@ void Scenario::Validate() const {
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
     WithKeyPrefix("disturbances[" + std::to_string(i) + "]: ", [&] { disturbances[i].Validate(); });
   }
+  // payloads taken up and put down in time order must leave a tip
+  {
+    std::vector<const Disturbance*> payloads;
+    for (const auto& d : disturbances) {
+      if (d.type == "payload") payloads.push_back(&d);
+    }
+    std::stable_sort(payloads.begin(), payloads.end(), [](auto* a, auto* b) { return a->time_s < b->time_s; });
+    double tip_kg = ArmPlant::Analyse(arm.plant).tip_mass_kg;
+    for (const Disturbance* d : payloads) {
+      tip_kg += d->mass_kg;
+      if (!(tip_kg > 0.0)) {
+        throw ConfigError("disturbances: the payload of " + FormatValue(d->mass_kg) + " kg at " + FormatValue(d->time_s) +
+                          " s leaves the tip with " + FormatValue(tip_kg) + " kg");
+      }
+    }
+  }
   // the plant takes one force function, in one frame
   std::string force_frame;
   for (const auto& d : disturbances) {
-    if (d.type == "impulse") continue;
+    if (!d.is_force()) continue;
     if (!force_frame.empty() && d.frame != force_frame) {
       throw ConfigError("disturbances: step and sine forces must all use the same frame");
     }

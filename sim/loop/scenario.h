@@ -55,13 +55,14 @@
 namespace beamguide::sim {
 
 struct Disturbance {
-  std::string type = "impulse";  // impulse | step | sine
+  std::string type = "impulse";  // impulse | step | sine | payload (a mass taken up at the tip at time_s)
   double time_s = 0.0;
   double end_s = -1.0;           // step/sine: when it stops (< 0: never)
   std::array<double, 2> impulse_n_s{0.0, 0.0};
   std::array<double, 2> force_n{0.0, 0.0};
   std::array<double, 2> amplitude_n{0.0, 0.0};
   double frequency_hz = 1.0;
+  double mass_kg = 0.0;          // payload: added to the tip (negative: put down)
   std::string frame = "tool";    // tool | world
 
   template <class V>
@@ -73,9 +74,11 @@ struct Disturbance {
     v("force_n", force_n);
     v("amplitude_n", amplitude_n);
     v("frequency_hz", frequency_hz);
+    v("mass_kg", mass_kg);
     v("frame", frame);
   }
   void Validate() const;
+  bool is_force() const;  // step or sine: a force over time (impulses and payloads are events)
 };
 
 struct MetricsParams {

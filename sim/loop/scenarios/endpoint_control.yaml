@@ -43,8 +43,19 @@ controller:
     damping_gain_y_per_s: 10.5
     mode_hz: 3.5
     bandpass_q: 0.5
+    # The gains above were designed on the paper's arm (its resonance, the
+    # 2nd-order fit of `identify`: 4.37 Hz). Applied frequency-scaled to the
+    # lowest resonance of the envelope the controller must hold (link-2 first
+    # mode 4 Hz, 2.4x the tip mass: 2.72 Hz), see docs/flexible_axis.md: every
+    # arm of the envelope then has at least 9 dB gain margin, 49 deg phase
+    # margin and peak |S| 1.72 (camera latency up to 2 ms). An arm known to be
+    # lighter may set schedule_resonance_hz to its own resonance.
+    schedule_design_resonance_hz: 4.37
+    schedule_resonance_hz: 2.72
     dither1_rad_s: 0.04
-    dither2_rad_s: 0.08
+    # The dither's motor excursion 0.3 / (2 pi 125) = 3.8e-4 rad covers the
+    # largest joint-2 backlash of the envelope (0.02 deg = 3.5e-4 rad).
+    dither2_rad_s: 0.3
     dither_hz: 125
     # a sine switched on at full amplitude has a mean over its first half
     # period: the motor steps by 2 A / w (2e-4 rad) and the tip dips 0.13 mm.

@@ -24,5 +24,8 @@ controller:
     kp_x_per_s: 200
     kp_y_per_s: 18
     damping_gain_y_per_s: 12.6
+    # the paper's tracking runs are made on its arm as identified (resonance
+    # 4.37 Hz): the flexible axis' law is applied unscaled
+    schedule_resonance_hz: 4.37
     limits: {max_accel1_rad_s2: 10, max_accel2_rad_s2: 10}
 metrics: {event_time_s: 0.3, accel_window_s: [0.3, 0.5], constant_window_s: [1.5, 2.5]}
