@@ -33,6 +33,7 @@ void Controller::Start(std::int64_t encoder1_count, std::int64_t encoder2_count,
   q_hold_ = {encoder1_.Angle(encoder1_count), encoder2_.Angle(encoder2_count)};
   theta1_.Anchor(start_W, Eigen::Vector2d::Zero(), encoder2_.Angle(encoder2_count));
   theta2_reader_.Reset(encoder2_count);
+  sensor_started_ = false;
 }
 
 void Controller::Estimate(const Input& in) {
@@ -56,7 +57,10 @@ Controller::Output Controller::Decide(const Input& in) {
 Controller::Output Controller::DecideEndpoint(const Input& in) {
   Output out;
   const double theta2 = q_est_[1];
-  supervisor_.Update(in.time_s, in.detection_valid);
+  // Until the sensor's first measurement arrives (its exposure and readout
+  // latency after the start) nothing has been missed: the supervisor waits.
+  if (in.detection_fresh) sensor_started_ = true;
+  if (sensor_started_) supervisor_.Update(in.time_s, in.detection_valid);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();
   if (law != previous_law_) {

@@ -116,6 +116,7 @@ class Controller {
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
   ActiveLaw previous_law_;
+  bool sensor_started_ = false;  // a first measurement has arrived
   Eigen::Vector2d q_hold_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d q_est_ = Eigen::Vector2d::Zero();  // this tick's estimate (theta1, theta2)
   Eigen::Vector2d last_motion_ = Eigen::Vector2d::Zero();  // blended motion sent last tick

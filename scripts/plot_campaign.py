@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Figures of `beamguide campaign`: a heatmap per metric over the first two grid
 axes (one panel per variant, and their difference where there are two; a line
-per variant over a single grid axis), and
+per variant over a single grid axis; with more grid axes a cell is the worst,
+i.e. largest, value over the others, an envelope's corners), and
 CDFs of every metric over random samples and seeds (with the paired variant
 difference where there are two).
 
@@ -52,8 +53,16 @@ def mean(values):
     return sum(v) / len(v) if v else math.nan
 
 
+def worst(values):
+    v = finite(values)
+    return max(v) if v else math.nan
+
+
 def heatmaps(out, runs, rows, metrics):
     ky, kx = runs["grid_keys"][0], runs["grid_keys"][1]
+    others = runs["grid_keys"][2:]
+    # with more than two grid axes the cell is the worst case over the others
+    reduce = worst if others else mean
     def axis(key):
         seen = []
         for r in runs["runs"]:
@@ -63,11 +72,12 @@ def heatmaps(out, runs, rows, metrics):
     ys, xs = axis(ky), axis(kx)
     variants = runs["variants"]
     for m in metrics:
-        grids = {}
+        grids, missing = {}, {}
         for v in variants:
-            g = [[mean([number(r[m]) for r in rows if r["variant"] == v and r[ky] == y and r[kx] == x])
-                  for x in xs] for y in ys]
-            grids[v] = g
+            cells = [[[number(r[m]) for r in rows if r["variant"] == v and r[ky] == y and r[kx] == x]
+                      for x in xs] for y in ys]
+            grids[v] = [[reduce(c) for c in row] for row in cells]
+            missing[v] = [[sum(1 for x in c if not math.isfinite(x)) for c in row] for row in cells]
         if not varies(rows, m):
             continue
         panels = [(v, grids[v]) for v in variants]
@@ -92,12 +102,15 @@ def heatmaps(out, runs, rows, metrics):
                                aspect="auto")
             for i, row in enumerate(g):
                 for j, c in enumerate(row):
+                    text = "-" if not math.isfinite(c) else f"{c:.3g}"
+                    if others and not is_diff and missing[title][i][j] and math.isfinite(c):
+                        text += f"\n+{missing[title][i][j]} nan"
                     # dark text on the bright end of viridis, light on the dark end
                     if log_scale and not is_diff and math.isfinite(c):
                         light = math.log(c / lo) < 0.6 * math.log(hi / lo)
                     else:
                         light = not is_diff and math.isfinite(c) and (c - lo) < 0.6 * (hi - lo)
-                    ax.text(j, i, "-" if not math.isfinite(c) else f"{c:.3g}", ha="center", va="center",
+                    ax.text(j, i, text, ha="center", va="center",
                             fontsize=8, color="w" if light else "k")
             ax.set_xticks(range(len(xs)), xs)
             ax.set_yticks(range(len(ys)), ys)
@@ -106,7 +119,9 @@ def heatmaps(out, runs, rows, metrics):
             ax.set_title(title)
             fig.colorbar(im, ax=ax, shrink=0.85)
         scale = ", log colour scale" if log_scale else ""
-        fig.suptitle(f"{m} (mean over seeds and samples; '-': no finite value{scale})")
+        how = (f"worst over {' x '.join(k.split('.')[-1] for k in others)}, seeds and samples; '+k nan': runs without a value"
+               if others else "mean over seeds and samples")
+        fig.suptitle(f"{m} ({how}; '-': no finite value{scale})", fontsize=9 if others else None)
         fig.tight_layout()
         fig.savefig(out / f"heatmap_{m}.png", dpi=100)
         plt.close(fig)

@@ -217,6 +217,51 @@ TEST(EndpointFollower, FeedbackResponseIsTheStepLawsResponse) {
   EXPECT_NEAR(std::abs(FollowerFeedbackResponse(p, kDt, 0, 3.125)), p.kp_x_per_s, 1e-9);  // x: no band-pass
 }
 
+// The schedule scales the flexible axis' feedback law in frequency:
+// C'(f) = r C(f / r) (kp, g and the band-pass centre times r, ki times r^2),
+// so a frequency-scaled plant sees the same loop. Checked on the digital law
+// that Step() runs, where the control rate is far above the band (the
+// bilinear transform is pre-warped at the centre, so away from it the digital
+// law departs from the analogue one by (f T)^2).
+TEST(EndpointFollower, ScheduleScalesTheFlexibleAxisLawInFrequency) {
+  EndpointFollower::Params design;
+  design.kp_y_per_s = 15.0;
+  design.ki_y_per_s2 = 20.0;
+  design.damping_gain_y_per_s = 10.5;
+  design.mode_hz = 3.5;
+  design.bandpass_q = 0.5;
+  EndpointFollower::Params scheduled = design;
+  scheduled.schedule_design_resonance_hz = 4.37;
+  scheduled.schedule_resonance_hz = 2.72;
+  const double r = 2.72 / 4.37;
+  EXPECT_DOUBLE_EQ(scheduled.ScheduleRatio(), r);
+  const EndpointFollower::Params applied = scheduled.Scheduled();
+  EXPECT_DOUBLE_EQ(applied.kp_y_per_s, r * 15.0);
+  EXPECT_DOUBLE_EQ(applied.ki_y_per_s2, r * r * 20.0);
+  EXPECT_DOUBLE_EQ(applied.mode_hz, r * 3.5);
+  EXPECT_DOUBLE_EQ(applied.kp_x_per_s, design.kp_x_per_s);  // the stiff axis is not scaled
+  for (double f_hz : {0.3, 1.0, 2.18, 5.0, 12.0}) {
+    const std::complex<double> c_scaled = FollowerFeedbackResponse(scheduled, kDt, 1, f_hz);
+    const std::complex<double> c_design = r * FollowerFeedbackResponse(design, kDt, 1, f_hz / r);
+    EXPECT_LT(std::abs(c_scaled - c_design), 0.005 * std::abs(c_design)) << f_hz << " Hz";
+  }
+  // the follower runs the scheduled law: at the scaled centre its gain is r (kp - g)
+  EndpointFollower follower(scheduled, Model());
+  EXPECT_DOUBLE_EQ(follower.applied().mode_hz, r * 3.5);
+  EXPECT_DOUBLE_EQ(follower.params().mode_hz, 3.5);
+  scheduled.ki_y_per_s2 = 0.0;
+  EXPECT_NEAR(std::abs(FollowerFeedbackResponse(scheduled, kDt, 1, r * 3.5)), r * (15.0 - 10.5), 1e-6);
+  // the two keys go together
+  EndpointFollower::Params half = design;
+  half.schedule_resonance_hz = 2.72;
+  try {
+    half.Validate();
+    ADD_FAILURE() << "schedule_resonance_hz without schedule_design_resonance_hz accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("follower.schedule_design_resonance_hz"), std::string::npos) << e.what();
+  }
+}
+
 // The stiction dither: a zero-mean sine of the set amplitude on the joint's
 // speed reference, added after the acceleration limit, and nothing else moves.
 TEST(EndpointFollower, DitherIsAZeroMeanSineAfterTheLimits) {

@@ -22,17 +22,13 @@
 #
 # At rest the drive's Coulomb friction sticks and the design's linear plant
 # does not exist (the measured response at 1 mm/s is zero): a 125 Hz dither on
-# joint 2's speed reference keeps the motor sliding. Its amplitude, 0.08 rad/s,
-# moves the motor by 0.08 / (2 pi 125) = 1.0e-4 rad, the width of the joint-2
-# backlash (0.006 deg = 1.05e-4 rad): the dither then also smooths the dead
-# band. Measured on impulse_endpoint (vibration RMS at 1.5-3 s): no dither
-# 0.020 mm (stick-slip hunting, settles in 0.57 s); 0.04 rad/s breaks stiction
-# but leaves the link free in the dead band, a 2.7 Hz limit cycle of 0.030 mm;
-# 0.08 rad/s: 0.005 mm, settles in 0.23 s. The link does not follow 125 Hz.
-# Joint 1 (no backlash, 2 N m of friction) gets 0.04 rad/s: without it the
-# arm, back at rest after a move, hunts at 1.7 Hz by +-0.2 mm (square path);
-# with it every endpoint run ends within 0.005 mm (impulse: vibration RMS
-# 0.001 mm, settling 0.38 s instead of 0.23 s).
+# joint 2's speed reference keeps the motor sliding. Its motor excursion,
+# amplitude / (2 pi 125), is best about the joint-2 backlash: smaller breaks
+# stiction but leaves the link free in the dead band (a limit cycle). The
+# link does not follow 125 Hz. Joint 1 (no backlash, 2 N m of friction) gets
+# 0.04 rad/s: without it the arm, back at rest after a move, hunts at 1.7 Hz
+# by +-0.2 mm (square path). The measurements behind both choices are in
+# docs/flexible_axis.md (sections 4 and 5).
 base: koren1987_base.yaml
 controller:
   mode: endpoint

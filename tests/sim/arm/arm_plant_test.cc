@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "beamguide/common/config_reader.h"
 #include "beamguide/control/kinematics.h"
@@ -42,6 +43,47 @@ TEST(ArmPlant, FirstModeOfBothPresetsWithin2Percent) {
   EXPECT_NEAR(flex.frequency_hz, 6.0, 0.02 * 6.0);
   EXPECT_NEAR(rigid.frequency_hz, 20.0, 0.02 * 20.0);
   EXPECT_GT(flex.zero_crossings, 20);
+}
+
+// A payload taken up mid-run: the Bullet links' inertias, the modes and the
+// modal damping change at once. Measured on the locked arm from the zero
+// crossings of the first modal coordinate before and after 4.56 kg is added
+// at the tip: 6 Hz, then the 4.5 Hz of an arm built with that tip.
+TEST(ArmPlant, PayloadTakenUpMidRunLowersTheFirstModeToTheHeavierArms) {
+  Params p = Koren();
+  p.joint1.locked = p.joint2.locked = true;
+  const double extra_kg = ArmPlant::Analyse([&] {
+                            Params q = p;
+                            q.link2.first_mode_hz = 4.5;
+                            return q;
+                          }()).tip_mass_kg -
+                          ArmPlant::Analyse(p).tip_mass_kg;
+  ArmPlant plant(p);
+  auto frequency_over = [&](double duration_s) {
+    plant.ApplyTipImpulse(Eigen::Vector2d(0.0, 0.01), ForceFrame::kTool);
+    const auto steps = static_cast<int>(std::lround(duration_s / plant.step_s()));
+    std::vector<double> crossings;
+    double prev = plant.ModalCoordinates()[0];
+    for (int i = 0; i < steps; ++i) {
+      plant.Step();
+      const double eta = plant.ModalCoordinates()[0];
+      if ((prev < 0.0 && eta >= 0.0) || (prev > 0.0 && eta <= 0.0)) crossings.push_back(plant.State().time_s);
+      prev = eta;
+    }
+    // skip the first crossings (the impulse's transient), then whole half periods
+    const std::size_t first = 2, last = crossings.size() - 1;
+    return 1.0 / (2.0 * (crossings[last] - crossings[first]) / static_cast<double>(last - first));
+  };
+  const double before_hz = frequency_over(2.0);
+  plant.AddTipMass(extra_kg);
+  const double after_hz = frequency_over(2.0);
+  std::printf("[ measured ] first mode %.3f Hz, after %.3f kg at the tip %.3f Hz\n", before_hz, extra_kg, after_hz);
+  EXPECT_NEAR(before_hz, 6.0, 0.12);
+  EXPECT_NEAR(after_hz, 4.5, 0.09);
+  EXPECT_NEAR(plant.derived().locked_modes_hz[0], 4.5, 1e-6);
+  EXPECT_NEAR(plant.derived().tip_mass_kg, ArmPlant::Analyse(p).tip_mass_kg + extra_kg, 1e-9);
+  // a tip cannot lose more than it has
+  EXPECT_THROW(plant.AddTipMass(-100.0), ConfigError);
 }
 
 TEST(ArmPlant, SecondModeMatchesTheLinearModel) {

@@ -1,0 +1,177 @@
+// The endpoint controller over the plant envelope, image in the loop: the
+// corners of link 2's first mode (4 and 8 Hz: 2.4x and 0.5x the paper's tip
+// mass) and the elbow (30 and 150 deg), each at the damping / backlash
+// corners (0.01 with 0.02 deg, 0.05 with none), with ONE configuration
+// (endpoint_control.yaml). The full grid is a campaign:
+//   beamguide campaign sim/campaign/examples/envelope_impulse.yaml --out DIR
+// and docs/flexible_axis.md has its table. Every case prints what it measured.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "beamguide/common/task_pool.h"
+#include "beamguide/sim/loop/closed_loop.h"
+#include "beamguide/sim/loop/run_metrics.h"
+#include "beamguide/sim/loop/scenario.h"
+
+namespace beamguide::sim {
+namespace {
+
+const std::string kScenarios = BEAMGUIDE_SCENARIOS;
+
+struct Case {
+  std::string file;
+  std::vector<std::string> sets;
+  RunMetrics metrics;
+};
+
+std::vector<std::string> Cell(double mode_hz, double q2_deg, double damping, double backlash_deg) {
+  return {"arm.link2.first_mode_hz=" + std::to_string(mode_hz), "arm.initial_q2_deg=" + std::to_string(q2_deg),
+          "arm.link2.damping_ratio=" + std::to_string(damping),
+          "arm.joint2.backlash_deg=" + std::to_string(backlash_deg)};
+}
+
+void RunAll(std::vector<Case>& cases) {
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  RunTasks(cases.size(), threads, [&](std::size_t i) {
+    const Scenario s = LoadScenario(kScenarios + "/" + cases[i].file, cases[i].sets);
+    cases[i].metrics = ComputeMetrics(s, RunScenario(s));
+  });
+}
+
+std::string Name(const Case& c) {
+  std::string n = c.file;
+  for (const auto& s : c.sets) n += " " + s;
+  return n;
+}
+
+// Settling (0.12 mm) after the paper's impulse, endpoint against joint control
+// in the same cell, and the vibration left at rest.
+TEST(Envelope, ImpulseSettlesFasterThanJointControlAtEveryCorner) {
+  struct Corner {
+    double mode_hz, q2_deg, damping, backlash_deg;
+  };
+  std::vector<Corner> corners;
+  for (double mode : {4.0, 8.0})
+    for (double q2 : {30.0, 150.0})
+      for (auto [damping, backlash] : {std::pair{0.01, 0.02}, std::pair{0.05, 0.0}}) corners.push_back({mode, q2, damping, backlash});
+  std::vector<Case> cases;
+  for (const auto& c : corners) {
+    cases.push_back({"impulse_endpoint.yaml", Cell(c.mode_hz, c.q2_deg, c.damping, c.backlash_deg), {}});
+    cases.push_back({"impulse_joint.yaml", Cell(c.mode_hz, c.q2_deg, c.damping, c.backlash_deg), {}});
+  }
+  RunAll(cases);
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Corner& c = corners[i];
+    const RunMetrics& endpoint = cases[2 * i].metrics;
+    const RunMetrics& joint = cases[2 * i + 1].metrics;
+    std::printf("[ measured ] %g Hz, %g deg, damping %g, backlash %g deg: settle endpoint %.3f s, joint %.3f s; "
+                "vibration %.4f mm\n",
+                c.mode_hz, c.q2_deg, c.damping, c.backlash_deg, endpoint.settle_time_s, joint.settle_time_s,
+                endpoint.steady_vibration_mm);
+    const std::string where = Name(cases[2 * i]);
+    EXPECT_EQ(endpoint.losses, 0) << where;
+    EXPECT_LE(endpoint.steady_vibration_mm, 0.01) << where;
+    if (c.mode_hz > 6.0) {
+      EXPECT_LE(endpoint.settle_time_s, 0.6) << where;
+    } else {
+      // 2.4x the tip mass: the resonance is at 2.72 Hz and the loop's
+      // crossover scales with it (docs/flexible_axis.md); measured 0.58-0.91 s
+      EXPECT_LE(endpoint.settle_time_s, 0.95) << where;
+    }
+    if (c.damping < 0.03) {
+      EXPECT_LT(endpoint.settle_time_s, joint.settle_time_s) << where;
+    } else {
+      // a link damped at 0.05 rings down by itself in 0.47 s at 4 Hz under
+      // joint control; endpoint control must at least not be far behind
+      EXPECT_LT(endpoint.settle_time_s, joint.settle_time_s + 0.2) << where;
+    }
+  }
+}
+
+// The paper's 5 N load at the corners: endpoint control removes the link's
+// deflection (0.6 mm at the nominal tip) to within 0.01 mm.
+TEST(Envelope, ConstantLoadDeviationStaysBelowTenMicrometres) {
+  std::vector<Case> cases;
+  for (double mode : {4.0, 8.0})
+    for (double q2 : {30.0, 150.0}) cases.push_back({"load_endpoint.yaml", Cell(mode, q2, 0.01, 0.02), {}});
+  RunAll(cases);
+  for (const auto& c : cases) {
+    std::printf("[ measured ] %s: steady deviation %.4f mm, vibration %.4f mm\n", Name(c).c_str(),
+                c.metrics.steady_error_mm, c.metrics.steady_vibration_mm);
+    EXPECT_LE(c.metrics.steady_error_mm, 0.01) << Name(c);
+    EXPECT_LE(c.metrics.steady_vibration_mm, 0.01) << Name(c);
+  }
+}
+
+// A payload taken up at 1.0 s (6 -> 4.5 Hz) with the knock of the pick-up:
+// back inside 0.12 mm within 1 s, no vibration left. The law scaled to the
+// paper's arm alone (the previous endpoint_control.yaml) keeps oscillating.
+TEST(Envelope, PayloadTakenUpMidRunIsAbsorbed) {
+  std::vector<Case> cases = {
+      {"payload_pickup.yaml", {}, {}},
+      {"payload_pickup.yaml",
+       {"controller.follower.schedule_resonance_hz=4.37", "controller.follower.dither2_rad_s=0.08"},
+       {}}};
+  RunAll(cases);
+  const RunMetrics& robust = cases[0].metrics;
+  const RunMetrics& tuned_for_nominal = cases[1].metrics;
+  std::printf("[ measured ] payload 6 -> 4.5 Hz: settle %.3f s, vibration %.4f mm; law of the nominal arm: settle "
+              "%.3f s, vibration %.4f mm\n",
+              robust.settle_time_s, robust.steady_vibration_mm, tuned_for_nominal.settle_time_s,
+              tuned_for_nominal.steady_vibration_mm);
+  EXPECT_LE(robust.settle_time_s, 1.0);
+  EXPECT_LE(robust.steady_vibration_mm, 0.01);
+  EXPECT_GT(tuned_for_nominal.steady_vibration_mm, 0.05);  // the case this guards against
+}
+
+// 0.1 m/s tracking (the paper's velocity step) along and across link 2 at
+// the light-payload corners, with the envelope's configuration.
+TEST(Envelope, TrackingAtConstantSpeedAtTheLightCorners) {
+  std::vector<Case> cases;
+  for (double q2 : {30.0, 150.0}) {
+    const std::string q = std::to_string(q2);
+    const std::vector<std::string> common = {"arm.link2.first_mode_hz=8", "arm.initial_q2_deg=" + q,
+                                             "controller.follower.schedule_resonance_hz=2.72"};
+    auto with = [&](double direction_deg) {
+      std::vector<std::string> s = common;
+      s.push_back("guidance.program.segments.1.direction_deg=" + std::to_string(direction_deg));
+      return s;
+    };
+    // along: inward at 30 deg (outward the arm is 2 cm from full reach)
+    cases.push_back({"tracking_improved_along.yaml", with(q2 < 90.0 ? q2 + 180.0 : q2), {}});
+    cases.push_back({"tracking_improved_across.yaml", with(q2 + 90.0), {}});
+  }
+  RunAll(cases);
+  for (const auto& c : cases) {
+    std::printf("[ measured ] %s: RMS %.4f mm at constant speed\n", Name(c).c_str(), c.metrics.rms_error_constant_mm);
+    EXPECT_EQ(c.metrics.losses, 0) << Name(c);
+    EXPECT_LE(c.metrics.rms_error_constant_mm, 0.05) << Name(c);
+  }
+}
+
+// Every sensor at the heavy corner, and the camera at 2 ms readout latency:
+// stable (settles, no vibration left), no start-up loss while the first
+// frame is still being read out.
+TEST(Envelope, EverySensorAndTwoMillisecondLatencyStayStable) {
+  std::vector<Case> cases = {
+      {"impulse_endpoint.yaml", {"arm.link2.first_mode_hz=4", "sensor.camera.readout_latency_s=0.002"}, {}},
+      {"impulse_endpoint.yaml", {"arm.link2.first_mode_hz=8", "sensor.camera.readout_latency_s=0.002"}, {}},
+      {"impulse_endpoint_psd.yaml", {"arm.link2.first_mode_hz=4"}, {}},
+      {"impulse_endpoint_quad.yaml", {"arm.link2.first_mode_hz=4"}, {}}};
+  RunAll(cases);
+  for (const auto& c : cases) {
+    std::printf("[ measured ] %s: settle %.3f s, vibration %.4f mm, losses %d\n", Name(c).c_str(),
+                c.metrics.settle_time_s, c.metrics.steady_vibration_mm, c.metrics.losses);
+    EXPECT_LE(c.metrics.settle_time_s, 0.95) << Name(c);
+    EXPECT_LE(c.metrics.steady_vibration_mm, 0.01) << Name(c);
+    EXPECT_EQ(c.metrics.losses, 0) << Name(c);
+  }
+}
+
+}  // namespace
+}  // namespace beamguide::sim
