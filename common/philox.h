@@ -1,0 +1,119 @@
+// Counter-based random numbers: Philox4x32-10 (Salmon, Moraes, Dror, Shaw,
+// "Parallel random numbers: as easy as 1, 2, 3", SC 2011). The output block
+// is a pure function of a 128-bit counter and a 64-bit key, so a value can be
+// drawn for any (frame, pixel, draw) without drawing anything before it: a
+// window of a frame rendered alone gets the same numbers as the same window
+// of the whole frame. Our own code (no Random123 dependency); the published
+// known-answer vectors are in tests/common/philox_test.cc.
+//
+// CounterStream walks the draws of one element (one pixel, one row): block j
+// of its counter base (word 3 = base word 3 + j), with the same samplers as
+// Rng (uniform from 53 bits, Marsaglia polar normal) and an inversion Poisson
+// for the small means the renderers need.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "beamguide/common/rng.h"
+
+namespace beamguide {
+
+struct Philox4x32 {
+  using Counter = std::array<std::uint32_t, 4>;
+  using Key = std::array<std::uint32_t, 2>;
+
+  static constexpr Counter Block(const Counter& c, const Key& k) {
+    // locals, not the arrays, keep the rounds in registers
+    std::uint32_t c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], k0 = k[0], k1 = k[1];
+    for (int r = 0; r < 10; ++r) {
+      const std::uint64_t p0 = std::uint64_t{0xD2511F53u} * c0;
+      const std::uint64_t p1 = std::uint64_t{0xCD9E8D57u} * c2;
+      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1 ^ k0;
+      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3 ^ k1;
+      c1 = static_cast<std::uint32_t>(p1);
+      c3 = static_cast<std::uint32_t>(p0);
+      c0 = n0;
+      c2 = n2;
+      k0 += 0x9E3779B9u;  // the key schedule: a Weyl sequence
+      k1 += 0xBB67AE85u;
+    }
+    return {c0, c1, c2, c3};
+  }
+
+  // A key from a named stream: its next 64 bits, the stream itself not advanced.
+  static Key KeyOf(const Rng& stream) {
+    Rng copy = stream;
+    const std::uint64_t x = copy();
+    return {static_cast<std::uint32_t>(x), static_cast<std::uint32_t>(x >> 32)};
+  }
+};
+
+class CounterStream {
+ public:
+  CounterStream(const Philox4x32::Key& key, const Philox4x32::Counter& base) : key_(key), base_(base) {}
+
+  // 64 random bits.
+  std::uint64_t operator()() {
+    if (next_ == 2) Refill();
+    const std::uint64_t x = (std::uint64_t{block_[2 * next_ + 1]} << 32) | block_[2 * next_];
+    ++next_;
+    return x;
+  }
+  // Uniform in [0, 1).
+  double Uniform() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
+  // Standard normal (Marsaglia polar method, cached pair).
+  double Normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double u, v, s;
+    do {
+      u = 2.0 * Uniform() - 1.0;
+      v = 2.0 * Uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * f;
+    has_spare_ = true;
+    return u * f;
+  }
+  // Poisson(mean) by inversion of its CDF from one uniform: exact for the
+  // small means it is for (mean <= kMaxPoissonMean; larger means are clamped).
+  static constexpr double kMaxPoissonMean = 64.0;
+  std::int64_t Poisson(double mean) {
+    if (!(mean > 0.0)) return 0;
+    mean = std::fmin(mean, kMaxPoissonMean);
+    const double u = Uniform();
+    double p = std::exp(-mean), cdf = p;
+    std::int64_t k = 0;
+    // the cap only guards the rounding of cdf near 1 (P(k > cap) < 1e-16)
+    const std::int64_t cap = static_cast<std::int64_t>(mean + 12.0 * std::sqrt(mean) + 40.0);
+    while (u >= cdf && k < cap) {
+      ++k;
+      p *= mean / static_cast<double>(k);
+      cdf += p;
+    }
+    return k;
+  }
+
+ private:
+  void Refill() {
+    Philox4x32::Counter c = base_;
+    c[3] += draws_++;
+    block_ = Philox4x32::Block(c, key_);
+    next_ = 0;
+  }
+
+  Philox4x32::Key key_;
+  Philox4x32::Counter base_;
+  Philox4x32::Counter block_{};
+  std::uint32_t draws_ = 0;
+  int next_ = 2;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+}  // namespace beamguide
