@@ -11,7 +11,7 @@ const std::vector<BenchmarkPreset>& BenchmarkPresets() {
        "seed: 1801\n"
        "frames_per_condition: 100\n"
        "range_px: 8\n"
-       "renderer: {camera: {width_px: 64, height_px: 64}}\n"
+       "renderer: {camera: {width_px: 64, height_px: 64}, noise_generator: sequential}\n"
        "sweep:\n"
        "  spot_sigma_px: [1.0, 2.0]\n"
        "  signal_e: [300, 1000, 3000, 10000]\n"

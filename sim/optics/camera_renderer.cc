@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <stdexcept>
+
+#include "beamguide/common/philox.h"
 #include "beamguide/sim/optics/fast_gauss.h"
 
 namespace beamguide::sim {
@@ -56,11 +59,19 @@ void CameraRenderer::Params::Validate() const {
   RequireInRange(window_sigmas, 3.0, 20.0, k + "window_sigmas");
   RequireInRange(motion_step_sigmas, 0.01, 10.0, k + "motion_step_sigmas");
   RequireNonNegative(exact_noise_threshold_e, k + "exact_noise_threshold_e");
+  if (readout != "full" && readout != "roi") {
+    throw ConfigError(k + "readout must be full or roi (got '" + readout + "')");
+  }
+  RequirePositive(roi_row_time_s, k + "roi_row_time_s");
+  if (noise_generator != "counter" && noise_generator != "sequential") {
+    throw ConfigError(k + "noise_generator must be counter or sequential (got '" + noise_generator + "')");
+  }
 }
 
 CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
     : params_(params), model_((params.Validate(), params.camera)) {
   const Params& p = params_;
+  counter_ = p.noise_generator == "counter";
   sigma_m_ = p.beam_diameter_m / 4.0;
   const double photons_per_s = p.beam_power_w * p.wavelength_m / (kPlanck * kLight);
   signal_e_ = photons_per_s * p.collection_efficiency * p.quantum_efficiency * p.exposure_s;
@@ -329,7 +340,8 @@ void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
   }
 }
 
-std::uint16_t CameraRenderer::DrawPixel(double mean_e, Rng& rng, bool& saturated) const {
+template <class G>
+std::uint16_t CameraRenderer::DrawPixel(double mean_e, G& rng, bool& saturated) const {
   double n = mean_e;
   if (params_.shot_noise) {
     n = mean_e < 30.0 ? static_cast<double>(rng.Poisson(mean_e)) : mean_e + std::sqrt(mean_e) * rng.Normal();
@@ -340,6 +352,19 @@ std::uint16_t CameraRenderer::DrawPixel(double mean_e, Rng& rng, bool& saturated
   const double x = params_.read_noise_e > 0.0 ? n + params_.read_noise_e * rng.Normal() : n;
   const double adu = std::floor(x / params_.gain_e_per_adu + params_.black_level_adu + 0.5);
   if (adu >= adc_max_) saturated = true;
+  return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
+}
+
+// faint: background (table, electrons) plus the signal's own Poisson draw
+template <class G>
+std::uint16_t CameraRenderer::FaintPixel(double signal_e, G& rng) const {
+  const std::uint64_t r = rng();
+  const std::size_t q = r >> (64 - kElectronTableBits);
+  const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
+  const double bg = background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
+  const double x = bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(signal_e)) : signal_e);
+  const double inv_gain = 1.0 / params_.gain_e_per_adu;
+  const double adu = std::floor(x * inv_gain + params_.black_level_adu + 0.5);
   return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
 }
 
@@ -367,10 +392,18 @@ CameraRender CameraRenderer::Render(const BeamHit& start, const BeamHit& end, st
 }
 
 void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
-                                Rng& caller_rng, CameraRender& out) const {
-  // a local copy keeps the generator's state in registers (written back at the end)
-  Rng rng = caller_rng;
+                                Rng& rng, CameraRender& out) const {
+  RenderInto(start, end, index, time_s, rng, out, cv::Rect());
+}
+
+void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
+                                Rng& rng, CameraRender& out, const cv::Rect& window) const {
   const int w = params_.camera.width_px, h = params_.camera.height_px;
+  const cv::Rect frame(0, 0, w, h);
+  const cv::Rect r = window.empty() ? frame : (window & frame);
+  if (!counter_ && r != frame) {
+    throw std::logic_error("CameraRenderer: a window needs noise_generator: counter");
+  }
   cv::Mat& img = out.frame.image;
   // reuse the buffer only if nobody else holds it
   if (img.u != nullptr && img.u->refcount > 1) img.release();
@@ -380,6 +413,111 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
   out.frame.bit_depth = params_.bit_depth;
   out.saturated_pixels = 0;
   out.substeps = 0;
+  // the expected signal of the spots (the same whatever window is read)
+  std::array<Spot, 2> spots;
+  const int n = MakeSpots(start, end, spots, out.truth);
+  if (n > 0) {
+    PlaceWindow(spots, n);
+    for (int s = 0; s < n; ++s) AccumulateSpot(spots[s], out.substeps);
+  }
+  if (counter_) {
+    RenderCounter(n, rng, out, r);
+  } else {
+    RenderSequential(n, rng, out);
+  }
+}
+
+namespace {
+// what word 3 of a counter counts (the element's draws below 2^28)
+constexpr std::uint32_t kBackgroundDraws = 0u;
+constexpr std::uint32_t kPixelDraws = 1u << 28;
+constexpr std::uint32_t kRowDraws = 2u << 28;
+}  // namespace
+
+void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender& out, const cv::Rect& r) const {
+  const int w = params_.camera.width_px;
+  cv::Mat& img = out.frame.image;
+  const Philox4x32::Key key = Philox4x32::KeyOf(stream);
+  const auto index = static_cast<std::uint64_t>(out.frame.index);
+  const auto f0 = static_cast<std::uint32_t>(index), f1 = static_cast<std::uint32_t>(index >> 32);
+  const std::uint16_t* table = background_table_.data();
+
+  // background: 16 bits per pixel, 8 pixels of a row per Philox block
+  const int groups_per_row = (w + 7) / 8;
+  const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8;
+  for (int v = r.y; v < r.y + r.height; ++v) {
+    std::uint16_t* row = img.ptr<std::uint16_t>(v);
+    const auto row_group = static_cast<std::uint32_t>(v * groups_per_row);
+    for (int g = g0; g <= g1; ++g) {
+      const Philox4x32::Counter b =
+          Philox4x32::Block({f0, f1, row_group + static_cast<std::uint32_t>(g), kBackgroundDraws}, key);
+      const int u0 = std::max(r.x, 8 * g), u1 = std::min(r.x + r.width, 8 * g + 8);
+      for (int u = u0; u < u1; ++u) {
+        const int lane = u - 8 * g;
+        row[u] = table[(b[lane >> 1] >> (16 * (lane & 1))) & 0xffffu];
+      }
+    }
+  }
+  auto pixel_stream = [&](int idx) {
+    return CounterStream(key, {f0, f1, static_cast<std::uint32_t>(idx), kPixelDraws});
+  };
+  // the spot window's pixels inside r: the per-pixel model where there is signal
+  const int ww = wu1_ - wu0_;
+  const int su0 = std::max(r.x, wu0_), su1 = std::min(r.x + r.width, wu1_);
+  const int sv0 = std::max(r.y, wv0_), sv1 = std::min(r.y + r.height, wv1_);
+  const bool have_signal = n_spots > 0 && su0 < su1 && sv0 < sv1;
+  for (int v = sv0; have_signal && v < sv1; ++v) {
+    const double* sig_row = &window_[static_cast<std::size_t>(v - wv0_) * ww - wu0_];
+    std::uint16_t* dst = img.ptr<std::uint16_t>(v);
+    for (int u = su0; u < su1; ++u) {
+      const double sig = sig_row[u];
+      if (sig < params_.exact_noise_threshold_e) continue;
+      const int idx = v * w + u;
+      const bool hot = hot_mask_[idx] != 0;
+      CounterStream s = pixel_stream(idx);
+      if (sig < 30.0 && !hot) {
+        dst[u] = FaintPixel(sig, s);
+        continue;
+      }
+      bool sat = false;
+      dst[u] = DrawPixel(sig + (hot ? hot_e_ : background_e_), s, sat);
+      out.saturated_pixels += sat;
+    }
+  }
+  // hot pixels inside r that the spot did not cover
+  for (const int idx : hot_pixels_) {
+    const int u = idx % w, v = idx / w;
+    if (!r.contains(cv::Point(u, v))) continue;
+    if (n_spots > 0 && u >= wu0_ && u < wu1_ && v >= wv0_ && v < wv1_ &&
+        window_[static_cast<std::size_t>(v - wv0_) * ww + (u - wu0_)] >= params_.exact_noise_threshold_e) {
+      continue;
+    }
+    CounterStream s = pixel_stream(idx);
+    bool sat = false;
+    img.ptr<std::uint16_t>(v)[u] = DrawPixel(hot_e_, s, sat);
+    out.saturated_pixels += sat;
+  }
+  // row noise: one offset per row, dithered to whole ADU
+  if (params_.row_noise_e > 0.0) {
+    const double s_adu = params_.row_noise_e / params_.gain_e_per_adu;
+    for (int v = r.y; v < r.y + r.height; ++v) {
+      CounterStream s(key, {f0, f1, static_cast<std::uint32_t>(v), kRowDraws});
+      const int off = static_cast<int>(std::floor(s_adu * s.Normal() + s.Uniform()));
+      if (off == 0) continue;
+      std::uint16_t* row = img.ptr<std::uint16_t>(v);
+      for (int u = r.x; u < r.x + r.width; ++u) {
+        row[u] = static_cast<std::uint16_t>(std::clamp(static_cast<int>(row[u]) + off, 0, static_cast<int>(adc_max_)));
+      }
+    }
+  }
+}
+
+// The generator of before, byte for byte: the frame stream drawn in pixel order.
+void CameraRenderer::RenderSequential(int n_spots, Rng& caller_rng, CameraRender& out) const {
+  // a local copy keeps the generator's state in registers (written back at the end)
+  Rng rng = caller_rng;
+  const int w = params_.camera.width_px, h = params_.camera.height_px;
+  cv::Mat& img = out.frame.image;
 
   // background everywhere: 16 random bits per pixel index the quantile table
   std::uint16_t* px = img.ptr<std::uint16_t>(0);
@@ -396,18 +534,11 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
   for (std::uint64_t r = rng(); i < n_px; ++i, r >>= 16) px[i] = table[r & 0xffff];
 
   // the spot window: full per-pixel model where there is signal
-  std::array<Spot, 2> spots;
-  const int n = MakeSpots(start, end, spots, out.truth);
   int ww = 0, wh = 0;
-  if (n > 0) {
-    PlaceWindow(spots, n);
-    for (int s = 0; s < n; ++s) AccumulateSpot(spots[s], out.substeps);
+  if (n_spots > 0) {
     ww = wu1_ - wu0_;
     wh = wv1_ - wv0_;
   }
-  std::size_t next_hot = 0;
-  const double inv_gain = 1.0 / params_.gain_e_per_adu;
-  auto is_hot = [&](int idx) { return hot_mask_[idx] != 0; };
   for (int j = 0; j < wh; ++j) {
     const double* row = &window_[static_cast<std::size_t>(j) * ww];
     std::uint16_t* dst = img.ptr<std::uint16_t>(wv0_ + j) + wu0_;
@@ -415,16 +546,9 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
       const double sig = row[ii];
       if (sig < params_.exact_noise_threshold_e) continue;
       const int idx = (wv0_ + j) * w + wu0_ + ii;
-      const bool hot = !hot_pixels_.empty() && is_hot(idx);
+      const bool hot = !hot_pixels_.empty() && hot_mask_[idx] != 0;
       if (sig < 30.0 && !hot) {
-        // faint: background (table, electrons) plus the signal's own Poisson draw
-        const std::uint64_t r = rng();
-        const std::size_t q = r >> (64 - kElectronTableBits);
-        const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
-        const double bg = background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
-        const double x = bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(sig)) : sig);
-        const double adu = std::floor(x * inv_gain + params_.black_level_adu + 0.5);
-        dst[ii] = static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
+        dst[ii] = FaintPixel(sig, rng);
         continue;
       }
       bool sat = false;
@@ -433,8 +557,7 @@ void CameraRenderer::RenderInto(const BeamHit& start, const BeamHit& end, std::i
     }
   }
   // hot pixels not handled in the window
-  for (; next_hot < hot_pixels_.size(); ++next_hot) {
-    const int idx = hot_pixels_[next_hot];
+  for (const int idx : hot_pixels_) {
     const int u = idx % w, v = idx / w;
     if (u >= wu0_ && u < wu0_ + ww && v >= wv0_ && v < wv0_ + wh &&
         window_[static_cast<std::size_t>(v - wv0_) * ww + (u - wu0_)] >= params_.exact_noise_threshold_e) {

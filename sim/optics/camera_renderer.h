@@ -23,6 +23,14 @@
 //    optional dimmer second "reflection" spot (a ghost from a cover glass:
 //    larger by reflection_diameter_scale, axis-aligned, at a fixed offset on
 //    D, moving with the main spot; not part of the ground truth);
+//  - random numbers (`noise_generator`): "counter" (default) makes every
+//    pixel's value a pure function of (the caller's stream, frame index,
+//    pixel): its draws are Philox4x32-10 blocks (common/philox.h) keyed by
+//    the stream and counted by (frame, pixel or row, draw), so a window
+//    rendered alone is byte-identical to the same window of the whole frame
+//    and the stream is not advanced; "sequential" draws from the stream in
+//    pixel order (xoshiro256++, as before; the frozen benchmark-v1 dataset is
+//    made with it), whole frames only;
 //  - cheap background: pixels without signal take their ADU value from a
 //    table of the exact background ADU distribution (Poisson (x) normal,
 //    then quantised) drawn with 16 random bits each; pixels with signal go
@@ -32,6 +40,19 @@
 //    its normal approximation (mean and variance exact), full-well clipping,
 //    then read noise.
 //
+// Readout (`readout`): "full" (default) reads every row of every frame, one
+// frame per frame_period_s, available readout_latency_s after its exposure.
+// "roi" models a spot camera that reads only a window around the spot: the
+// rows of the detector's tracking window (SpotDetector::ReadWindow; all rows
+// while it has none: the first frame and after a loss, when the camera falls
+// back to full frames to find the spot again); a frame is available
+// rows x roi_row_time_s after its exposure ends and the next exposure starts
+// then (a global shutter that exposes, then reads); frame_period_s and
+// readout_latency_s are not used. The default row time reads the 128 rows in
+// the 0.3 ms of the default latency, so that a full frame with the 0.5 ms
+// exposure takes the 0.8 ms of "full". The sensor chain runs it
+// (sim/loop/sensor_chain.h); ReadoutS gives the time.
+//
 // Ground truth (vision::SpotTruth) is the spot centre at mid-exposure (for a
 // linear motion this is also the blurred spot's centroid), total signal
 // photo-electrons over the exposure, the footprint sigmas and the incidence.
@@ -39,6 +60,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "beamguide/common/errors.h"
@@ -94,6 +116,9 @@ class CameraRenderer {
     double window_sigmas = 6.0;          // half-width of the rendered window, in spot sigmas
     double motion_step_sigmas = 0.5;     // max spot travel between blur sub-exposures
     double exact_noise_threshold_e = 0.05;  // pixels with less signal use the background table
+    std::string noise_generator = "counter";  // counter | sequential (see the header comment)
+    std::string readout = "full";        // full | roi (see the header comment)
+    double roi_row_time_s = 0.3e-3 / 128.0;  // roi readout: time to read one row
 
     template <class V>
     void VisitFields(V& v) {
@@ -123,6 +148,9 @@ class CameraRenderer {
       v("window_sigmas", window_sigmas);
       v("motion_step_sigmas", motion_step_sigmas);
       v("exact_noise_threshold_e", exact_noise_threshold_e);
+      v("noise_generator", noise_generator);
+      v("readout", readout);
+      v("roi_row_time_s", roi_row_time_s);
     }
     void Validate() const;  // throws ConfigError naming camera_renderer.<key>
   };
@@ -132,11 +160,21 @@ class CameraRenderer {
 
   // Renders one frame. `start` and `end` are the beam hits at the start and
   // the end of the exposure; `time_s` is stamped on the frame (mid-exposure).
+  // `rng` is the frames' stream: with the counter generator it keys the noise
+  // and is left as it is (frame `index` is what makes frames differ); with
+  // the sequential one it advances.
   CameraRender Render(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s,
                       Rng& rng) const;
   // Same, reusing `out`'s image buffer when nobody else holds it (no allocation).
   void RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s, Rng& rng,
                   CameraRender& out) const;
+  // Renders only the pixels of `window` (clipped to the frame; empty: the
+  // whole frame) into a full-size image whose other pixels are left as they
+  // were (not rendered). Counter generator only (std::logic_error otherwise):
+  // the window's bytes are those of the whole frame. saturated_pixels counts
+  // the rendered pixels.
+  void RenderInto(const BeamHit& start, const BeamHit& end, std::int64_t index, double time_s, Rng& rng,
+                  CameraRender& out, const cv::Rect& window) const;
 
   // The noise-free signal image in photo-electrons (CV_64FC1, main spot and
   // reflection, no background): what the noisy frames scatter about.
@@ -148,6 +186,8 @@ class CameraRenderer {
   // The screen area the sensor sees, as a detector geometry (for IntersectBeam).
   DetectorGeometry geometry() const;
   FrameTiming Timing(std::int64_t index) const;
+  // roi readout: the time to read `rows` rows.
+  double ReadoutS(int rows) const { return rows * params_.roi_row_time_s; }
   const vision::CameraModel& model() const { return model_; }
   const Params& params() const { return params_; }
   const std::vector<int>& hot_pixels() const { return hot_pixels_; }  // row-major indices
@@ -167,10 +207,17 @@ class CameraRenderer {
   void AccumulateSpot(const Spot& s, int& substeps) const;
   // Fixes the window [u_lo, u_hi) x [v_lo, v_hi) covering all spots.
   void PlaceWindow(const std::array<Spot, 2>& spots, int n) const;
-  std::uint16_t DrawPixel(double mean_e, Rng& rng, bool& saturated) const;
+  // the per-pixel model (G: Rng or CounterStream)
+  template <class G>
+  std::uint16_t DrawPixel(double mean_e, G& rng, bool& saturated) const;
+  template <class G>
+  std::uint16_t FaintPixel(double signal_e, G& rng) const;
+  void RenderSequential(int n_spots, Rng& rng, CameraRender& out) const;
+  void RenderCounter(int n_spots, const Rng& rng, CameraRender& out, const cv::Rect& window) const;
 
   Params params_;
   vision::CameraModel model_;
+  bool counter_ = true;  // noise_generator == "counter"
   double sigma_m_;
   double signal_e_;
   double background_e_;

@@ -6,6 +6,8 @@
 #include <opencv2/core.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "beamguide/common/config_reader.h"
 
@@ -259,6 +261,83 @@ TEST(CameraRenderer, SameSeedSameBytes) {
   EXPECT_EQ(cv::norm(ra.frame.image, rb.frame.image, cv::NORM_INF), 0.0);
 }
 
+// The counter generator: a window rendered on its own is byte-identical to the
+// same window of the whole frame, for every noise the renderer has (shot,
+// read, row noise, hot pixels inside and outside the spot, a reflection, a
+// saturated core, a tilted ellipse, motion blur), for windows inside, across
+// the edges and on the spot, whatever the buffer held before.
+TEST(CameraRenderer, AWindowRenderedAloneIsTheSameBytesAsInTheWholeFrame) {
+  struct Case {
+    const char* name;
+    CameraRenderer::Params p;
+    BeamHit a, b;
+  };
+  std::vector<Case> cases;
+  auto add = [&](const char* name, auto edit, BeamHit a, BeamHit b) {
+    Case c{name, CameraRenderer::Params{}, a, b};
+    edit(c.p);
+    cases.push_back(c);
+  };
+  const BeamHit centre = Hit(0.11e-3, -0.07e-3);
+  add("defaults", [](CameraRenderer::Params&) {}, centre, centre);
+  add("no shot noise", [](CameraRenderer::Params& p) { p.shot_noise = false; }, centre, centre);
+  add("no read noise", [](CameraRenderer::Params& p) { p.read_noise_e = 0.0; }, centre, centre);
+  add("row noise", [](CameraRenderer::Params& p) { p.row_noise_e = 6.0; }, centre, centre);
+  // 5% hot pixels: many inside the spot window as well as outside
+  add("hot pixels", [](CameraRenderer::Params& p) { p.hot_pixel_fraction = 0.05; }, centre, centre);
+  add("reflection", [](CameraRenderer::Params& p) { p.reflection_relative_intensity = 0.05; }, centre, centre);
+  add("saturated core", [](CameraRenderer::Params& p) { p.beam_power_w = 5e-3; }, centre, centre);
+  add("tilted ellipse, blur", [](CameraRenderer::Params&) {}, Hit(-0.3e-3, 0.2e-3, 0.5, 0.6),
+      Hit(0.2e-3, 0.25e-3, 0.5, 0.6));
+  add("fast blur, all noise", [](CameraRenderer::Params& p) {
+        p.row_noise_e = 4.0;
+        p.hot_pixel_fraction = 0.01;
+        p.reflection_relative_intensity = 0.1;
+        p.camera.width_px = 100;  // not a multiple of the 8 pixels of a background block
+      }, Hit(-0.5e-3, 0.0), Hit(0.5e-3, 0.1e-3));
+  const std::vector<cv::Rect> windows = {cv::Rect(60, 60, 9, 9),  cv::Rect(0, 0, 13, 7), cv::Rect(120, 121, 30, 30),
+                                         cv::Rect(57, 59, 25, 25), cv::Rect(64, 63, 1, 1), cv::Rect(3, 70, 122, 2),
+                                         cv::Rect(-5, -5, 140, 140)};
+  for (const Case& c : cases) {
+    const CameraRenderer cam(c.p, Rng(5));
+    const Rng stream = Rng(17).Split("frames");
+    for (std::int64_t index : {0, 1, 4097}) {
+      Rng whole_rng = stream;
+      CameraRender whole;
+      cam.RenderInto(c.a, c.b, index, 0.0, whole_rng, whole);
+      Rng after = stream;
+      EXPECT_EQ(whole_rng(), after()) << "the counter generator leaves the stream as it was";
+      CameraRender part;
+      cam.RenderInto(c.b, c.a, index + 1, 0.0, whole_rng, part);  // a different frame first
+      for (const cv::Rect& w : windows) {
+        Rng rng = stream;
+        cam.RenderInto(c.a, c.b, index, 0.0, rng, part, w);
+        const cv::Rect r = w & cv::Rect(0, 0, c.p.camera.width_px, c.p.camera.height_px);
+        ASSERT_FALSE(r.empty());
+        EXPECT_EQ(cv::norm(part.frame.image(r), whole.frame.image(r), cv::NORM_INF), 0.0)
+            << c.name << ", frame " << index << ", window " << w;
+      }
+    }
+  }
+}
+
+TEST(CameraRenderer, CounterFramesDifferByIndexAndSequentialKeepsTheStreamOfBefore) {
+  const CameraRenderer cam(CameraRenderer::Params{});
+  Rng rng(3);
+  const CameraRender a = cam.Render(Hit(0, 0), Hit(0, 0), 0, 0, rng);
+  const CameraRender b = cam.Render(Hit(0, 0), Hit(0, 0), 1, 0, rng);
+  EXPECT_GT(cv::norm(a.frame.image, b.frame.image, cv::NORM_L1), 1000.0);
+  // the sequential generator advances the stream: the same index twice differs
+  CameraRenderer::Params p;
+  p.noise_generator = "sequential";
+  const CameraRenderer seq(p);
+  const CameraRender c = seq.Render(Hit(0, 0), Hit(0, 0), 0, 0, rng);
+  const CameraRender d = seq.Render(Hit(0, 0), Hit(0, 0), 0, 0, rng);
+  EXPECT_GT(cv::norm(c.frame.image, d.frame.image, cv::NORM_L1), 1000.0);
+  CameraRender e;
+  EXPECT_THROW(seq.RenderInto(Hit(0, 0), Hit(0, 0), 0, 0, rng, e, cv::Rect(0, 0, 8, 8)), std::logic_error);
+}
+
 TEST(CameraRenderer, RenderIntoDoesNotOverwriteAFrameSomeoneHolds) {
   const CameraRenderer cam(CameraRenderer::Params{});
   Rng rng(1);
@@ -287,6 +366,9 @@ TEST(CameraRenderer, BadConfigurationNamesTheKey) {
   expect("gain_e_per_adu: 0", "gain_e_per_adu");
   expect("quantum_efficiency: 1.5", "quantum_efficiency");
   expect("exposure: 1e-3", "exposure");
+  expect("noise_generator: xoshiro", "noise_generator");
+  expect("readout: partial", "readout");
+  expect("roi_row_time_s: 0", "roi_row_time_s");
 }
 
 }  // namespace
