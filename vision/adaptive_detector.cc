@@ -81,13 +81,14 @@ void BinFrame(const ImageFrame& frame, int b, double divisor, const BackgroundPl
 
 AdaptiveScaleDetector::AdaptiveScaleDetector(std::string name, const YAML::Node& config, const CameraModel& camera,
                                              Builder build, double target_sigma_px,
-                                             std::vector<std::string> sigma_keys)
+                                             std::vector<std::string> sigma_keys, int tracking_window_half_px)
     : name_(std::move(name)),
       config_(YAML::Clone(config)),
       camera_(camera),
       build_(std::move(build)),
       target_sigma_px_(target_sigma_px),
-      sigma_keys_(std::move(sigma_keys)) {
+      sigma_keys_(std::move(sigma_keys)),
+      window_half_px_(tracking_window_half_px) {
   nominal_ = build_(config_);  // also validates the keys
   gain_e_per_adu_ = NumberOr(config_, "gain_e_per_adu", 1.0);
   offset_adu_ = NumberOr(config_, "offset_adu", 0.0);
@@ -161,14 +162,54 @@ SpotMeasurement AdaptiveScaleDetector::RunAt(const ImageFrame& frame, int b) {
   return m;
 }
 
+bool AdaptiveScaleDetector::Holds(const SpotMeasurement& m) const {
+  const bool held = m.found() || m.status == SpotStatus::kSaturated;
+  const bool same_size = sigma_ref_px_ <= 0.0 || m.sigma_px <= 0.0 ||
+                         (m.sigma_px < 1.6 * sigma_ref_px_ && m.sigma_px > sigma_ref_px_ / 1.6);
+  return held && same_size;
+}
+
+cv::Rect AdaptiveScaleDetector::ReadWindow() const {
+  if (window_half_px_ <= 0 || !tracking_ || binning_ != 1 || frame_w_ <= 0) return {};
+  const int h = window_half_px_;
+  const int u = static_cast<int>(std::lround(last_u_px_)), v = static_cast<int>(std::lround(last_v_px_));
+  return cv::Rect(u - h, v - h, 2 * h + 1, 2 * h + 1) & cv::Rect(0, 0, frame_w_, frame_h_);
+}
+
+std::optional<SpotMeasurement> AdaptiveScaleDetector::DetectInWindow(const ImageFrame& frame) {
+  const cv::Rect r = ReadWindow();
+  if (r.empty() || frame.image.cols != frame_w_ || frame.image.rows != frame_h_) return std::nullopt;
+  ImageFrame window = frame;
+  window.image = frame.image(r);  // a view: no copy
+  SpotMeasurement m = nominal_->Detect(window);
+  // a spot cut by the window's edge is on_border there: read the whole frame
+  if (!Holds(m)) return std::nullopt;
+  m.u_px += r.x;
+  m.v_px += r.y;
+  m.scale_px = scale_px_;
+  FillMetres(camera_, m);
+  last_u_px_ = m.u_px;
+  last_v_px_ = m.v_px;
+  return m;
+}
+
 SpotMeasurement AdaptiveScaleDetector::Detect(const ImageFrame& frame) {
   CheckFrame(frame, name_.c_str());
+  if (auto m = DetectInWindow(frame)) return *m;
+  frame_w_ = frame.image.cols;
+  frame_h_ = frame.image.rows;
+  SpotMeasurement m = DetectWhole(frame);
+  if (tracking_) {
+    last_u_px_ = m.u_px;
+    last_v_px_ = m.v_px;
+  }
+  return m;
+}
+
+SpotMeasurement AdaptiveScaleDetector::DetectWhole(const ImageFrame& frame) {
   if (tracking_) {
     SpotMeasurement m = RunAt(frame, binning_);
-    const bool held = m.found() || m.status == SpotStatus::kSaturated;
-    const bool same_size = sigma_ref_px_ <= 0.0 || m.sigma_px <= 0.0 ||
-                           (m.sigma_px < 1.6 * sigma_ref_px_ && m.sigma_px > sigma_ref_px_ / 1.6);
-    if (held && same_size) return m;
+    if (Holds(m)) return m;
   }
   // nothing seen at the last acquisition: between acquisitions (every
   // kAcquireEvery frames) the detector runs as it is, and a spot it sees is

@@ -21,6 +21,12 @@
 // b = 1 the detector runs unchanged on the frame itself (the closed loop's
 // case: the same numbers as without the adapter).
 //
+// Tracking window (tracking_window_half_px > 0, unbinned tracking only):
+// the detector first runs on the (2 H + 1)^2 window around the last centre
+// (its search, background rings and ambiguity test inside the window); the
+// spot held there, found or saturated and of the same size, is the answer;
+// otherwise the frame is read whole as below.
+//
 // Acquisition runs on the first frame, after a frame without a spot, and when
 // the detector's own size estimate leaves [1/1.6, 1.6] times the one it had at
 // acquisition; otherwise (tracking) the detector runs directly at the
@@ -51,9 +57,12 @@ class AdaptiveScaleDetector : public SpotDetector {
   // detector's keys that take the binned spot's sigma (a model or template
   // width), set only on binned frames.
   AdaptiveScaleDetector(std::string name, const YAML::Node& config, const CameraModel& camera, Builder build,
-                        double target_sigma_px, std::vector<std::string> sigma_keys);
+                        double target_sigma_px, std::vector<std::string> sigma_keys,
+                        int tracking_window_half_px = 0);
 
   SpotMeasurement Detect(const ImageFrame& frame) override;
+  cv::Rect ReadWindow() const override;
+  std::optional<SpotMeasurement> DetectInWindow(const ImageFrame& frame) override;
   void Reset() override;
   std::string name() const override { return name_; }
 
@@ -68,6 +77,8 @@ class AdaptiveScaleDetector : public SpotDetector {
 
  private:
   SpotMeasurement RunAt(const ImageFrame& frame, int b);
+  SpotMeasurement DetectWhole(const ImageFrame& frame);
+  bool Holds(const SpotMeasurement& m) const;
   SpotDetector& BinnedDetector(int b, double divisor, double sigma_b);
 
   std::string name_;
@@ -86,6 +97,9 @@ class AdaptiveScaleDetector : public SpotDetector {
   double sigma_ref_px_ = 0.0;
   bool last_acquisition_empty_ = false;
   int frames_since_acquisition_ = 0;
+  int window_half_px_ = 0;               // tracking window half-size (0: whole frames)
+  int frame_w_ = 0, frame_h_ = 0;        // the last frame's size
+  double last_u_px_ = 0.0, last_v_px_ = 0.0;  // the last held centre
   BackgroundPlane tilt_;  // the last acquisition's background plane, flattened away before binning
   ImageFrame binned_frame_;
 };

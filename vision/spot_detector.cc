@@ -38,7 +38,28 @@ using Builder = std::function<std::unique_ptr<SpotDetector>(const std::string&, 
 struct Scaling {
   double target_sigma_px = detail::AdaptiveScaleDetector::kDesignSigmaPx;
   std::vector<std::string> sigma_keys;
+  bool reads_window = true;  // false: it keeps image-coordinate state (vpdot2), reads whole frames
 };
+
+// `tracking_window_half_px` (the scale adapter's tracking window, 0: off):
+// taken out of the config for every detector; one that reads whole frames
+// (vpdot2, iso11146, a fixed-size detector) accepts and ignores it, so that
+// a scenario can switch detectors by name alone.
+int TakeTrackingWindow(const std::string& name, YAML::Node& config) {
+  if (!config || !config.IsMap() || !config["tracking_window_half_px"]) return 0;
+  int h = 0;
+  try {
+    h = config["tracking_window_half_px"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw ConfigError("detector '" + name + "'.tracking_window_half_px: expected an integer");
+  }
+  if (h != 0 && (h < 4 || h > 1000)) {
+    throw ConfigError("detector '" + name + "'.tracking_window_half_px must be 0 (off) or in [4, 1000] (got " +
+                      std::to_string(h) + ")");
+  }
+  config.remove("tracking_window_half_px");
+  return h;
+}
 
 // A builder that wraps the detector in the scale adapter unless
 // `adapt_scale: false`, or the config sizes it and does not say `adapt_scale: true`.
@@ -46,6 +67,7 @@ template <class D>
 Builder Adaptive(Scaling scaling = {}) {
   return [scaling](const std::string& name, const YAML::Node& given, const CameraModel& camera) {
     YAML::Node config = given && given.IsMap() ? YAML::Clone(given) : given;
+    const int window = TakeTrackingWindow(name, config);
     bool adapt = !SizesTheDetector(config);
     if (config && config.IsMap() && config["adapt_scale"]) {
       try {
@@ -58,12 +80,21 @@ Builder Adaptive(Scaling scaling = {}) {
     if (!adapt) return BuildFixed<D>(name, config, camera);
     return std::unique_ptr<SpotDetector>(std::make_unique<detail::AdaptiveScaleDetector>(
         name, config, camera, [name, camera](const YAML::Node& c) { return BuildFixed<D>(name, c, camera); },
-        scaling.target_sigma_px, scaling.sigma_keys));
+        scaling.target_sigma_px, scaling.sigma_keys, scaling.reads_window ? window : 0));
   };
 }
 
+// a detector without the scale adapter: the tracking window key is accepted and ignored
+template <class D>
+std::unique_ptr<SpotDetector> BuildWhole(const std::string& name, const YAML::Node& given, const CameraModel& camera) {
+  YAML::Node config = given && given.IsMap() ? YAML::Clone(given) : given;
+  (void)TakeTrackingWindow(name, config);
+  return BuildFixed<D>(name, config, camera);
+}
+
 // thresholding detectors need a few dozen pixels in their region
-const Scaling kThresholding{2.5, {}};
+const Scaling kThresholding{2.5, {}, true};
+const Scaling kVpDot2{2.5, {}, false};
 
 const std::vector<std::pair<std::string, Builder>>& Registry() {
   static const std::vector<std::pair<std::string, Builder>> registry = {
@@ -75,8 +106,8 @@ const std::vector<std::pair<std::string, Builder>>& Registry() {
       {"correlation",
        Adaptive<CorrelationDetector>({detail::AdaptiveScaleDetector::kDesignSigmaPx, {"template_sigma_px"}})},
       {"blob", Adaptive<BlobDetector>()},
-      {"vpdot2", Adaptive<VpDot2Detector>(kThresholding)},
-      {"iso11146", BuildFixed<Iso11146Detector>},  // scale-adaptive by itself
+      {"vpdot2", Adaptive<VpDot2Detector>(kVpDot2)},
+      {"iso11146", BuildWhole<Iso11146Detector>},  // scale-adaptive by itself
   };
   return registry;
 }

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,20 @@ class SpotDetector {
   virtual void Reset() = 0;
   // The factory name of this detector ("cog", "gauss-mle", ...).
   virtual std::string name() const = 0;
+
+  // Tracking window: while it holds a spot a detector may read only a window
+  // around it, so a camera need render (or read out) no more. ReadWindow()
+  // is that window for the next frame, in frame pixels (empty: the next
+  // Detect reads the whole frame). DetectInWindow(frame) measures a frame of
+  // which only ReadWindow()'s pixels need be valid: the measurement Detect
+  // returns on the whole frame whenever the spot is held inside the window
+  // (the state updated alike), or nothing, the state untouched, when Detect
+  // would read beyond it (the spot lost, or at the window's edge).
+  virtual cv::Rect ReadWindow() const { return {}; }
+  virtual std::optional<SpotMeasurement> DetectInWindow(const ImageFrame& frame) {
+    (void)frame;
+    return std::nullopt;
+  }
 };
 
 // Names accepted by MakeSpotDetector, in a stable order.
