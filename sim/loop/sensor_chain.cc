@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "beamguide/common/config_reader.h"
 #include "beamguide/sim/optics/camera_renderer.h"
@@ -26,12 +27,19 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
 
 // Camera: render each frame when its exposure ends, detect it at once, and
-// publish the measurement when the readout latency has passed.
+// publish the measurement when the readout latency has passed. The camera
+// renders the pixels that are read: when the detector tracks in a window
+// (SpotDetector::ReadWindow) only that window is rendered (the counter noise
+// makes it the same bytes as in the whole frame), and the rest only if the
+// detector then needs it; a recorder gets whole frames. With roi readout the
+// camera read only the window: a spot not held there is no spot, and the
+// next frame is read whole (CameraRenderer's header).
 class CameraChain : public SensorChain {
  public:
   CameraChain(const CameraRenderer::Params& params, std::unique_ptr<vision::SpotDetector> detector, const Rng& rng)
-      : renderer_(params, rng.Split("fixed-pattern")), detector_(std::move(detector)), rng_(rng.Split("frames")) {
-    next_ = renderer_.Timing(0);
+      : renderer_(params, rng.Split("fixed-pattern")), detector_(std::move(detector)), rng_(rng.Split("frames")),
+        roi_readout_(params.readout == "roi"), window_render_(params.noise_generator == "counter") {
+    next_ = TimingOf(0, FrameTiming{});
   }
 
   DetectorGeometry geometry() const override { return renderer_.geometry(); }
@@ -45,21 +53,38 @@ class CameraChain : public SensorChain {
     if (t_s < next_.end_s - 1e-12) return;
     if (!have_start_) start_hit_ = hit;
     const auto t0 = Clock::now();
-    renderer_.RenderInto(start_hit_, hit, index_, next_.mid_s, rng_, render_);
-    const auto t1 = Clock::now();
+    const bool whole = window_.empty() || !window_render_ || sink_;
+    renderer_.RenderInto(start_hit_, hit, index_, next_.mid_s, rng_, render_, whole ? cv::Rect() : window_);
+    auto t1 = Clock::now();
     timing_.render_s += std::chrono::duration<double>(t1 - t0).count();
     TimedMeasurement m;
     m.index = index_;
     m.exposure_mid_s = next_.mid_s;
     m.available_s = next_.available_s;
-    m.measurement = detector_->Detect(render_.frame);
+    std::optional<vision::SpotMeasurement> tracked;
+    if (!window_.empty()) tracked = detector_->DetectInWindow(render_.frame);
+    if (tracked) {
+      m.measurement = *tracked;
+    } else if (!window_.empty() && roi_readout_) {
+      m.measurement = vision::SpotMeasurement{};  // not in the rows read: no spot; the next frame is read whole
+      detector_->Reset();
+    } else {
+      if (!whole) {  // the detector reads beyond the window: the rest of the frame
+        renderer_.RenderInto(start_hit_, hit, index_, next_.mid_s, rng_, render_);
+        const auto t2 = Clock::now();
+        timing_.render_s += std::chrono::duration<double>(t2 - t1).count();
+        t1 = t2;
+      }
+      m.measurement = detector_->Detect(render_.frame);
+    }
     m.truth = render_.truth;
     timing_.detect_s += Since(t1);
     ++timing_.frames;
     if (sink_) sink_(render_.frame, render_.truth);
     Publish(std::move(m));
     ++index_;
-    next_ = renderer_.Timing(index_);
+    window_ = detector_->ReadWindow();
+    next_ = TimingOf(index_, next_);
     have_start_ = false;
     if (t_s >= next_.start_s - 1e-12) {  // back-to-back exposures: this hit starts the next
       start_hit_ = hit;
@@ -68,10 +93,26 @@ class CameraChain : public SensorChain {
   }
 
  private:
+  // frame `index`'s timing (roi readout: it starts when the previous one is read)
+  FrameTiming TimingOf(std::int64_t index, const FrameTiming& previous) const {
+    if (!roi_readout_) return renderer_.Timing(index);
+    const double exposure_s = renderer_.params().exposure_s;
+    const int rows = window_.empty() ? renderer_.params().camera.height_px : window_.height;
+    FrameTiming t;
+    t.start_s = index == 0 ? 0.0 : previous.available_s;
+    t.end_s = t.start_s + exposure_s;
+    t.mid_s = t.start_s + 0.5 * exposure_s;
+    t.available_s = t.end_s + renderer_.ReadoutS(rows);
+    return t;
+  }
+
   CameraRenderer renderer_;
   std::unique_ptr<vision::SpotDetector> detector_;
   Rng rng_;
+  bool roi_readout_;
+  bool window_render_;
   CameraRender render_;
+  cv::Rect window_;  // the pixels the detector reads in the next frame (empty: all)
   FrameTiming next_;
   std::int64_t index_ = 0;
   BeamHit start_hit_;

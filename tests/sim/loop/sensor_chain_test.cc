@@ -159,6 +159,107 @@ TEST(CameraChain, MeasurementCarriesTheFrameTimingAndMidExposureTruth) {
   EXPECT_EQ(chain->timing().frames, 12);
 }
 
+// A slowly moving beam that goes off for 5 ms at 20 ms (a loss, then
+// re-acquisition) and jumps by 3 mm at 40 ms (out of any tracking window).
+BeamHit WanderingHit(double t_s) {
+  BeamHit h;
+  h.beam_on = h.hit = h.on_active_area = !(t_s > 20e-3 && t_s < 25e-3);
+  h.x_D_m = -0.4e-3 + 0.02 * t_s + (t_s > 40e-3 ? 3e-3 : 0.0);  // 0.02 m/s: 0.16 px a frame
+  h.y_D_m = 0.25e-3 * std::sin(200.0 * t_s);
+  return h;
+}
+
+struct Seen {
+  std::int64_t index;
+  double available_s;
+  vision::SpotMeasurement m;
+};
+
+// every new measurement the chain publishes over `steps` physics steps of 0.2 ms
+std::vector<Seen> DriveWandering(SensorChain& chain, int steps) {
+  std::vector<Seen> seen;
+  const double dt = 0.2e-3;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    chain.OnPhysicsStep(t, dt, WanderingHit(t));
+    const TimedMeasurement* m = chain.Poll(t);
+    if (m && (seen.empty() || seen.back().index != m->index)) seen.push_back({m->index, m->available_s, m->measurement});
+  }
+  return seen;
+}
+
+std::unique_ptr<SensorChain> TrackingChain(const YAML::Node& camera, int window_half_px) {
+  SensorSetup sensor;
+  LoadParams(camera, "t: sensor.camera", sensor.camera);
+  DetectorSetup detector;
+  detector.params["tracking_window_half_px"] = window_half_px;
+  return MakeSensorChain(sensor, detector, Rng(11).Split("sensor"));
+}
+
+// The camera renders only the detector's window while it tracks; a chain
+// that must hand whole frames to a recorder renders them whole. Both see the
+// same measurements, to the last bit, through a loss and a jump out of the
+// window; and the recorder's frames hold the bytes the detector read.
+TEST(CameraChain, RenderingOnlyTheWindowReadGivesTheSameMeasurementsAsWholeFrames) {
+  auto windowed = TrackingChain(YAML::Node(YAML::NodeType::Map), 10);
+  auto whole = TrackingChain(YAML::Node(YAML::NodeType::Map), 10);
+  std::vector<cv::Mat> recorded;
+  whole->set_frame_sink([&](const vision::ImageFrame& f, const vision::SpotTruth&) { recorded.push_back(f.image.clone()); });
+  const std::vector<Seen> a = DriveWandering(*windowed, 400), b = DriveWandering(*whole, 400);
+  ASSERT_EQ(a.size(), b.size());
+  int found = 0, lost = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].index, b[i].index);
+    EXPECT_EQ(a[i].m.status, b[i].m.status) << i;
+    EXPECT_EQ(a[i].m.u_px, b[i].m.u_px) << i;
+    EXPECT_EQ(a[i].m.v_px, b[i].m.v_px) << i;
+    EXPECT_EQ(a[i].m.x_m, b[i].m.x_m) << i;
+    EXPECT_EQ(a[i].m.cov_xx_m2, b[i].m.cov_xx_m2) << i;
+    EXPECT_EQ(a[i].m.signal, b[i].m.signal) << i;
+    found += a[i].m.found();
+    lost += !a[i].m.found();
+  }
+  EXPECT_GT(found, 80);  // tracked most of the 100 frames
+  EXPECT_GE(lost, 5);    // and lost the beam while it was off
+  // the recorder got every frame, whole
+  EXPECT_EQ(static_cast<std::int64_t>(recorded.size()), whole->timing().frames);
+  EXPECT_EQ(recorded.front().rows, 128);
+}
+
+// roi readout: while the detector tracks, the camera reads the 2 H + 1 rows of
+// its window, the frame is available rows x row time after its exposure, and
+// the next exposure starts then; the first frame and the frame after a loss
+// are read whole (128 rows, 0.3 ms).
+TEST(CameraChain, RoiReadoutReadsTheWindowRowsAndFallsBackToWholeFramesAfterALoss) {
+  YAML::Node cam;
+  cam["readout"] = "roi";
+  cam["exposure_s"] = 0.2e-3 - 21 * (0.3e-3 / 128.0);  // a tracked frame takes one 0.2 ms step
+  auto chain = TrackingChain(cam, 10);
+  const std::vector<Seen> seen = DriveWandering(*chain, 400);  // 80 ms
+  const double exposure_s = 0.2e-3 - 21 * (0.3e-3 / 128.0), row_s = 0.3e-3 / 128.0;
+  ASSERT_GT(seen.size(), 100u);  // faster than one frame per 0.8 ms
+  EXPECT_NEAR(seen[0].available_s, exposure_s + 128 * row_s, 1e-12);  // the first frame: whole
+  int window_frames = 0, whole_frames = 0, lost = 0;
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    if (seen[i].index != seen[i - 1].index + 1) continue;  // a frame not polled (two in one step)
+    const double period = seen[i].available_s - seen[i - 1].available_s;
+    // the frame's own readout: its rows, after its exposure
+    const bool window = std::fabs(period - (exposure_s + 21 * row_s)) < 1e-12;
+    const bool full = std::fabs(period - (exposure_s + 128 * row_s)) < 1e-12;
+    EXPECT_TRUE(window || full) << i << " period " << period;
+    window_frames += window;
+    whole_frames += full;
+    // a frame after one without the spot is read whole
+    if (!seen[i - 1].m.found()) {
+      EXPECT_TRUE(full) << i;
+      ++lost;
+    }
+  }
+  EXPECT_GT(window_frames, 250);
+  EXPECT_GE(lost, 5);  // the beam was off for 5 ms and jumped out of the window at 40 ms
+  EXPECT_GE(whole_frames, lost);
+}
+
 // A PSD sample covers one sample period and is read at the first physics step
 // at or after the period's end; it is available at that step.
 TEST(ElectrodeChain, SampleReadAtTheFirstStepEndingEachPeriod) {
