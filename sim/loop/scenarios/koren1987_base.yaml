@@ -26,6 +26,10 @@ sensor:
     readout_latency_s: 0.0003
 detector:
   name: cog
+  # while it tracks, the detector reads the 25 x 25 px around the spot and the
+  # camera renders only those (vision/adaptive_detector.h); a detector that
+  # reads whole frames ignores it
+  params: {tracking_window_half_px: 12}
 controller:
   mode: endpoint
   supervisor: {lose_after_misses: 3, reacquire_after_hits: 5, lost_timeout_s: 10.0, blend_time_s: 0.05}

@@ -1,0 +1,13 @@
+# impulse_endpoint with an ROI spot camera (sim/optics/camera_renderer.h,
+# readout: roi): while it tracks, the camera reads only the 25 rows of the
+# detector's window (2.3 us a row), so a frame takes the exposure plus
+# 59 us instead of 0.8 ms, and the loop runs every 0.2 ms (one physics step).
+# The exposure is cut to fit: 0.2 ms - 25 rows x 2.34375 us = 0.1414 ms
+# (0.28 of the full-frame signal). A lost spot falls back to whole frames.
+base: impulse_endpoint.yaml
+name: impulse-endpoint-roi
+control_period_s: 0.0002
+sensor:
+  camera:
+    readout: roi
+    exposure_s: 0.00014140625
