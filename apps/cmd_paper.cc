@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "apps/command.h"
-#include "apps/plots.h"
+#include "apps/plot_queue.h"
 #include "apps/threads_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/share_dir.h"
@@ -35,8 +35,13 @@ int RunPaperCommand(const PaperOptions& o) {
   std::filesystem::create_directories(o.out, ec);
   if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
   const auto t0 = std::chrono::steady_clock::now();
+  // one interpreter draws every figure, each run's as soon as it is written
+  // (in parallel with the runs still simulating), the paper's at the end
+  PlotQueue plots;
   sim::PaperRunDone plot_run;
-  if (!o.no_plots) plot_run = [](const sim::PaperRun&, const std::string& folder) { PlotRunFolder(folder); };
+  if (!o.no_plots) {
+    plot_run = [&plots](const sim::PaperRun&, const std::string& folder) { plots.Add("plot_run.py", folder); };
+  }
   sim::RunPaper(runs, o.out, threads, plot_run);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // real-time factor of one image-in-loop run on one core: simulated / wall, summed
@@ -48,12 +53,14 @@ int RunPaperCommand(const PaperOptions& o) {
   const double rtf = run_wall > 0 ? simulated / run_wall : 0.0;
   WriteFileAtomic(o.out + "/summary.json", sim::PaperSummaryJson(runs, rtf));
   WriteFileAtomic(o.out + "/report.md", sim::PaperReportMarkdown(runs, rtf, wall));
-  if (!o.no_plots) {
-    if (!PlotFolder("plot_paper.py", o.out)) {
-      std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
-    }
-  }
   std::printf("paper: %zu runs in %.1f s (real-time factor %.1f per core)\n", runs.size(), wall, rtf);
+  if (!o.no_plots) {
+    std::fflush(stdout);
+    plots.Add("plot_paper.py", o.out);
+    if (!plots.Finish()) std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("paper: figures drawn, %.1f s in all\n", total);
+  }
   std::printf("report: %s/report.md\nsummary: %s/summary.json\n", o.out.c_str(), o.out.c_str());
   return 0;
 }
