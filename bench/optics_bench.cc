@@ -117,3 +117,27 @@ void BM_CameraFrame128BeamOff(benchmark::State& state) {
 }
 BENCHMARK(BM_CameraFrame128BeamOff)->Unit(benchmark::kMicrosecond);
 }  // namespace
+
+namespace {
+// The closed loop's frame (koren1987_base.yaml: 0.6 mm beam, 0.3 mW, sigma 1.5 px,
+// default noise and hot pixels), whole (arg 0) or only the 25 x 25 px tracking
+// window the detector reads (arg 1), with either generator (arg 2: 1 sequential;
+// whole frames only).
+void BM_CameraFrame128Loop(benchmark::State& state) {
+  CameraRenderer::Params p;
+  p.beam_diameter_m = 0.6e-3;
+  p.beam_power_w = 0.3e-3;
+  if (state.range(1)) p.noise_generator = "sequential";
+  const CameraRenderer cam(p);
+  Rng rng(7);
+  CameraRender out;
+  const BeamHit a = Hit(0.031e-3, -0.022e-3, 0.0, 0.0), b = Hit(0.033e-3, -0.022e-3, 0.0, 0.0);
+  const cv::Rect window = state.range(0) ? cv::Rect(52, 52, 25, 25) : cv::Rect();
+  std::int64_t i = 0;
+  for (auto _ : state) {
+    cam.RenderInto(a, b, i++, 0.0, rng, out, window);
+    benchmark::DoNotOptimize(out.frame.image.data);
+  }
+}
+BENCHMARK(BM_CameraFrame128Loop)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Unit(benchmark::kMicrosecond);
+}  // namespace

@@ -452,6 +452,14 @@ void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender&
       const Philox4x32::Counter b =
           Philox4x32::Block({f0, f1, row_group + static_cast<std::uint32_t>(g), kBackgroundDraws}, key);
       const int u0 = std::max(r.x, 8 * g), u1 = std::min(r.x + r.width, 8 * g + 8);
+      if (u0 == 8 * g && u1 == 8 * g + 8) {  // a whole block: no lane arithmetic
+        std::uint16_t* d = row + 8 * g;
+        for (int k = 0; k < 4; ++k) {
+          d[2 * k] = table[b[k] & 0xffffu];
+          d[2 * k + 1] = table[b[k] >> 16];
+        }
+        continue;
+      }
       for (int u = u0; u < u1; ++u) {
         const int lane = u - 8 * g;
         row[u] = table[(b[lane >> 1] >> (16 * (lane & 1))) & 0xffffu];
