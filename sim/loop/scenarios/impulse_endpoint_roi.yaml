@@ -11,3 +11,6 @@ sensor:
   camera:
     readout: roi
     exposure_s: 0.00014140625
+# the supervisor counts ticks: 4x as many keep its 2.4 ms / 4 ms spans
+controller:
+  supervisor: {lose_after_misses: 12, reacquire_after_hits: 20}
