@@ -182,6 +182,9 @@ std::unique_ptr<vision::SpotDetector> MakeCameraDetector(const SensorSetup& sens
 std::unique_ptr<vision::ElectrodeDetector> MakeElectrodeDetector(const SensorSetup& sensor,
                                                                  const DetectorSetup& detector) {
   YAML::Node cfg = detector.params ? YAML::Clone(detector.params) : YAML::Node(YAML::NodeType::Map);
+  // a camera detector's tracking window means nothing to electrodes (a PSD
+  // scenario built on a camera one inherits it)
+  if (cfg.IsMap()) cfg.remove("tracking_window_half_px");
   if (sensor.type == "psd") {
     if (!cfg["active_length_m"]) cfg["active_length_m"] = sensor.psd.active_length_m;
     return vision::MakeElectrodeDetector("psd", cfg);
