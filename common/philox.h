@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "beamguide/common/polar_normal.h"
 #include "beamguide/common/rng.h"
 
 namespace beamguide {
@@ -65,20 +66,7 @@ class CounterStream {
   double Uniform() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
   // Standard normal (Marsaglia polar method, cached pair).
   double Normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double u, v, s;
-    do {
-      u = 2.0 * Uniform() - 1.0;
-      v = 2.0 * Uniform() - 1.0;
-      s = u * u + v * v;
-    } while (s >= 1.0 || s == 0.0);
-    const double f = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = v * f;
-    has_spare_ = true;
-    return u * f;
+    return PolarNormal([this] { return Uniform(); }, has_spare_, spare_);
   }
   // Poisson(mean) by inversion of its CDF from one uniform: exact for the
   // small means it is for (mean <= kMaxPoissonMean; larger means are clamped).

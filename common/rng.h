@@ -10,6 +10,8 @@
 #include <limits>
 #include <string_view>
 
+#include "beamguide/common/polar_normal.h"
+
 namespace beamguide {
 
 class Rng {
@@ -49,20 +51,7 @@ class Rng {
 
   // Standard normal (Marsaglia polar method, cached pair).
   double Normal() {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double u, v, s;
-    do {
-      u = 2.0 * Uniform() - 1.0;
-      v = 2.0 * Uniform() - 1.0;
-      s = u * u + v * v;
-    } while (s >= 1.0 || s == 0.0);
-    const double f = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = v * f;
-    has_spare_ = true;
-    return u * f;
+    return PolarNormal([this] { return Uniform(); }, has_spare_, spare_);
   }
   double Normal(double mean, double sigma) { return mean + sigma * Normal(); }
 

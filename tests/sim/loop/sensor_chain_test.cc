@@ -190,7 +190,13 @@ std::vector<Seen> DriveWandering(SensorChain& chain, int steps) {
 
 std::unique_ptr<SensorChain> TrackingChain(const YAML::Node& camera, int window_half_px) {
   SensorSetup sensor;
-  LoadParams(camera, "t: sensor.camera", sensor.camera);
+  YAML::Node cam = YAML::Clone(camera);
+  // the paper's 0.6 mm beam (sigma 1.5 px) in a short exposure (not
+  // saturated): the detector runs unbinned, where its tracking window exists
+  // (the wider default spot is binned and read whole)
+  if (!cam["beam_diameter_m"]) cam["beam_diameter_m"] = 0.6e-3;
+  if (!cam["exposure_s"]) cam["exposure_s"] = 0.15e-3;
+  LoadParams(cam, "t: sensor.camera", sensor.camera);
   DetectorSetup detector;
   detector.params["tracking_window_half_px"] = window_half_px;
   return MakeSensorChain(sensor, detector, Rng(11).Split("sensor"));

@@ -298,6 +298,7 @@ TEST(CameraRenderer, AWindowRenderedAloneIsTheSameBytesAsInTheWholeFrame) {
   const std::vector<cv::Rect> windows = {cv::Rect(60, 60, 9, 9),  cv::Rect(0, 0, 13, 7), cv::Rect(120, 121, 30, 30),
                                          cv::Rect(57, 59, 25, 25), cv::Rect(64, 63, 1, 1), cv::Rect(3, 70, 122, 2),
                                          cv::Rect(-5, -5, 140, 140)};
+  int compared = 0;
   for (const Case& c : cases) {
     const CameraRenderer cam(c.p, Rng(5));
     const Rng stream = Rng(17).Split("frames");
@@ -313,12 +314,15 @@ TEST(CameraRenderer, AWindowRenderedAloneIsTheSameBytesAsInTheWholeFrame) {
         Rng rng = stream;
         cam.RenderInto(c.a, c.b, index, 0.0, rng, part, w);
         const cv::Rect r = w & cv::Rect(0, 0, c.p.camera.width_px, c.p.camera.height_px);
-        ASSERT_FALSE(r.empty());
+        if (r.empty()) continue;  // beyond a narrower frame
+        ++compared;
         EXPECT_EQ(cv::norm(part.frame.image(r), whole.frame.image(r), cv::NORM_INF), 0.0)
             << c.name << ", frame " << index << ", window " << w;
       }
     }
   }
+  // every case, frame and window that meets the frame was compared
+  EXPECT_GE(compared, 3 * 6 * 10);
 }
 
 TEST(CameraRenderer, CounterFramesDifferByIndexAndSequentialKeepsTheStreamOfBefore) {
