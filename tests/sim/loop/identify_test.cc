@@ -123,6 +123,37 @@ TEST(Identify, TheShippedCompensatorHasMarginsTheSweptOneLacked) {
   EXPECT_LT(swept.gain_margin_db, 4.0);
 }
 
+// The envelope's one law (endpoint_control.yaml: the design applied at the
+// lowest resonance of the envelope, 2.72 Hz) keeps its margins on the measured
+// plants of the envelope's extreme cells, at 2 ms of camera latency; the law
+// of the paper's arm alone does not hold the heavy arm. The whole table:
+// docs/flexible_axis.md, section 5.
+TEST(Identify, TheEnvelopeLawKeepsItsMarginsOnTheHeaviestAndLightestArms) {
+  FrequencyResponseParams p;
+  p.min_frequency_hz = 0.5;
+  p.max_frequency_hz = 20.0;
+  p.points = 24;
+  const std::vector<std::vector<std::string>> cells = {
+      {"arm.link2.first_mode_hz=4", "arm.initial_q2_deg=30", "arm.link2.damping_ratio=0.01"},
+      {"arm.link2.first_mode_hz=8", "arm.initial_q2_deg=150", "arm.link2.damping_ratio=0.05"}};
+  for (std::vector<std::string> cell : cells) {
+    cell.push_back("sensor.camera.readout_latency_s=0.002");
+    const FrequencyResponse r = MeasureFrequencyResponse(Load("impulse_endpoint", cell), p);
+    std::printf("[ measured ] %s: resonance %.2f Hz, gain margin %.1f dB, phase margin %.0f deg, peak |S| %.2f\n",
+                cell[0].c_str(), r.fit.frequency_hz, r.margins.gain_margin_db, r.margins.phase_margin_deg,
+                r.margins.peak_sensitivity);
+    EXPECT_GT(r.margins.gain_margin_db, 8.0) << cell[0];
+    EXPECT_GT(r.margins.phase_margin_deg, 44.0) << cell[0];
+    EXPECT_LT(r.margins.peak_sensitivity, 1.85) << cell[0];
+  }
+  const LoopMargins paper_arm_law =
+      MeasureFrequencyResponse(Load("impulse_endpoint", {"arm.link2.first_mode_hz=4", "arm.initial_q2_deg=30",
+                                                         "controller.follower.schedule_resonance_hz=4.37"}),
+                               p)
+          .margins;
+  EXPECT_LT(paper_arm_law.gain_margin_db, 0.0);  // unstable on the heavy arm
+}
+
 TEST(Identify, BadParametersAreErrors) {
   FrequencyResponseParams p;
   p.max_frequency_hz = 0.1;  // below min
