@@ -41,6 +41,23 @@ void FrameSource::Bad(const std::string& message) {
   Warn(message + " (skipped)");
 }
 
+namespace {
+
+// A pixel above what bit_depth can hold means the manifest or the frame is
+// wrong: "" when every pixel fits, else what is wrong.
+std::string PixelsAboveBitDepth(const cv::Mat& img, int bit_depth) {
+  const int container_bits = img.depth() == CV_16U ? 16 : 8;
+  if (bit_depth >= container_bits) return "";
+  double max_value = 0.0;
+  cv::minMaxLoc(img, nullptr, &max_value);
+  const double limit = std::ldexp(1.0, bit_depth) - 1.0;
+  if (max_value <= limit) return "";
+  return "pixel value " + std::to_string(static_cast<long long>(max_value)) + " is above the " +
+         std::to_string(static_cast<long long>(limit)) + " that bit_depth " + std::to_string(bit_depth) + " can hold";
+}
+
+}  // namespace
+
 bool IsImageFileName(const std::string& name) {
   std::string ext = fs::path(name).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -355,6 +372,10 @@ class DatasetSource final : public FrameSource {
           SizeText(m.width_px, m.height_px));
       return false;
     }
+    if (const std::string why = PixelsAboveBitDepth(img, m.bit_depth); !why.empty()) {
+      Bad(fwhere + ": " + why);
+      return false;
+    }
     rec.frame.image = img;
     return true;
   }
@@ -385,6 +406,10 @@ class DatasetSource final : public FrameSource {
     std::string reason;
     if (!it->second->Read(slot, rec.frame.image, reason)) {
       Bad(it->second->path() + " (" + where + "): " + reason);
+      return false;
+    }
+    if (const std::string why = PixelsAboveBitDepth(rec.frame.image, m.bit_depth); !why.empty()) {
+      Bad(it->second->path() + " (" + where + "): " + why);
       return false;
     }
     return true;

@@ -148,6 +148,24 @@ TEST(DatasetReader, WrongSizeFrame) {
   EXPECT_NE(ErrorOf(dir).find("pixel type does not match bit_depth 16"), std::string::npos);
 }
 
+// A pixel above what the manifest's bit_depth holds is an error naming the
+// frame (a 12-bit camera's frames stored in 16-bit PNG must stay below 4096).
+TEST(DatasetReader, PixelAboveTheBitDepthNamesTheFrame) {
+  const std::string dir = MakeDataset("bitdepth");
+  Edit(fs::path(dir) / "manifest.yaml", "bit_depth: 16", "bit_depth: 12");
+  EXPECT_EQ(ErrorOf(dir), "");  // the synthetic frames fit in 12 bits
+  cv::Mat frame(16, 16, CV_16UC1, cv::Scalar(100));
+  frame.at<std::uint16_t>(3, 4) = 5000;
+  cv::imwrite(dir + "/frames/000002.png", frame);
+  const std::string e = ErrorOf(dir);
+  EXPECT_NE(e.find("000002.png (" + dir + "/frames.csv line 4): pixel value 5000 is above the 4095 that bit_depth 12"),
+            std::string::npos)
+      << e;
+  std::int64_t n = 0;
+  EXPECT_EQ(ErrorOf(dir, &n, true), "");
+  EXPECT_EQ(n, 4);
+}
+
 TEST(DatasetReader, UnparsableRows) {
   const std::string dir = MakeDataset("badrow");
   const fs::path csv = fs::path(dir) / "frames.csv";
