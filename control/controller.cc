@@ -14,15 +14,17 @@ void Controller::Params::Validate() const {
   follower.Validate();
   joint.Validate();
   supervisor.Validate();
+  reacquisition.Validate();
 }
 
-Controller::Controller(const Params& params, const NominalModel& model)
+Controller::Controller(const Params& params, const NominalModel& model, const SensorModel& sensor)
     : params_((params.Validate(), params)),
       model_(model),
       mode_(params.control_mode()),
       follower_(params.follower, model),
       joint_(params.joint, model),
       supervisor_(params.supervisor),
+      recovery_(params.reacquisition, sensor),
       theta1_(model.geometry),
       encoder1_(model.encoder1),
       encoder2_(model.encoder2),
@@ -45,7 +47,10 @@ void Controller::Estimate(const Input& in) {
                   ? theta2_reader_.Update(in.encoder2_count, last_sent_[1], model_.period_s)
                   : encoder2_.Angle(in.encoder2_count);
   // theta1 from the sighting (no joint-1 encoder)
-  if (in.detection_valid && in.detection_fresh) theta1_.Anchor(in.beam_W_m, in.offset_T_m, q_est_[1]);
+  if (in.detection_valid && in.detection_fresh) {
+    theta1_.Anchor(in.beam_W_m, in.offset_T_m, q_est_[1]);
+    recovery_.Observe(in.time_s, in.beam_W_m);
+  }
   q_est_[0] = theta1_.theta1_rad();
 }
 
@@ -53,14 +58,35 @@ Controller::Output Controller::Decide(const Input& in) {
   return mode_ == ControlMode::kEndpoint ? DecideEndpoint(in) : DecideJoint(in);
 }
 
+Recovery::Announced Controller::AnnouncedOf(const Input& in) {
+  Recovery::Announced a;
+  a.target_W = in.target_W_m;
+  a.segment = in.segment.announced ? &in.segment : nullptr;
+  return a;
+}
+
 Controller::Output Controller::DecideEndpoint(const Input& in) {
   Output out;
   const double theta2 = q_est_[1];
+  const Eigen::Vector2d q(theta1_.theta1_rad(), theta2);
+  const Recovery::Announced announced = AnnouncedOf(in);
   supervisor_.Update(in.time_s, in.detection_valid);
+  recovery_.Plan(in.time_s, announced, ForwardKinematics(model_.geometry, q), supervisor_);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();
+  // warm: the follower kept running beside the prediction (below) and the
+  // beam kept moving as it expected; its integral and its feed-forward
+  // filter then continue instead of starting from zero with the beam at
+  // speed (a reset feed-forward steps through the inverse of the resonance)
+  const SupervisorMode mode = supervisor_.mode();
+  if (mode == SupervisorMode::kTracking) {
+    warm_follower_ = true;
+  } else if (mode == SupervisorMode::kHeadingToTarget || mode == SupervisorMode::kSearching ||
+             mode == SupervisorMode::kSafeStop) {
+    warm_follower_ = false;
+  }
   if (law != previous_law_) {
-    follower_.Reset();
+    if (!(law == ActiveLaw::kEndpoint && previous_law_ == ActiveLaw::kPredict && warm_follower_)) follower_.Reset();
     follower_.SetPreviousOutput(last_motion_);
     joint_.SetPreviousOutput(last_motion_);
     previous_law_ = law;
@@ -71,12 +97,29 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     f.offset_T_m = in.offset_T_m;
     f.offset_valid = in.detection_valid;
     f.encoder2_count = in.encoder2_count;
-    f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, in.path_v_W_m_s);
+    // the announced beam velocity, or with none announced the one seen
+    const Eigen::Vector2d v_beam_W =
+        IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
+    f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, v_beam_W);
     const EndpointFollower::Output step = follower_.Step(f);
     qd = step.qd_motion_rad_s;
     out.dither_rad_s = step.dither_rad_s;
   } else if (law == ActiveLaw::kFallback) {
-    qd = joint_.MoveTo(in.target_W_m, {theta1_.theta1_rad(), theta2}).qd_ref_rad_s;  // Eq. (2)
+    out.recovery_ref_W_m = recovery_.HeadingTarget(announced);
+    qd = joint_.MoveTo(out.recovery_ref_W_m, q).qd_ref_rad_s;  // Eq. (2)
+  } else if (law == ActiveLaw::kPredict || law == ActiveLaw::kSearch) {
+    const BeamState ref = recovery_.Reference(in.time_s, announced, law, supervisor_.mode());
+    out.recovery_ref_W_m = ref.p_W;
+    qd = joint_.Track(ref.p_W, ref.v_W, q).qd_ref_rad_s;  // Eq. (2) with the reference's velocity
+    if (law == ActiveLaw::kPredict && warm_follower_) {
+      // the follower runs beside it without a measurement (its integral
+      // held) on the predicted beam velocity; its output is not used
+      EndpointFollower::Input f;
+      f.offset_valid = false;
+      f.encoder2_count = in.encoder2_count;
+      f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, ref.v_W);
+      follower_.Step(f);
+    }
   }
   out.qd_motion_rad_s = supervisor_.Blend(in.time_s, qd);
   out.mode = supervisor_.mode();

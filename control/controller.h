@@ -7,8 +7,10 @@
 //             theta1 anchored at every fresh sighting (Theta1Estimator) and
 //             propagated with the joint-1 speed sent while the beam is lost;
 //   decide    the Supervisor picks the law: the tool-frame follower (Eq. 1)
-//             while tracking, the world-frame law toward the announced target
-//             (Eq. 2) while lost; a switch of law is bumpless (the new law
+//             while tracking; while the beam is lost the recovery plan
+//             (control/recovery.h) runs the world-frame law (Eq. 2) toward
+//             the announced target, along the predicted beam or along a
+//             search pattern; a switch of law is bumpless (the new law
 //             starts from the motion that was sent; the supervisor fades the
 //             step out);
 //   drive     the follower's stiction dither is added once, after the blend,
@@ -17,7 +19,8 @@
 // joint law follows the program through Eq. (2) or holds the start angles.
 //
 // The controller sees only what the real one would: detector output, encoder
-// counts and the guidance system's announcements.
+// counts and the guidance system's announcements, at the level the scenario
+// chose (control/announcement.h): what is not announced is NaN in Input.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,10 +28,13 @@
 #include <string>
 #include <vector>
 
+#include "beamguide/control/announcement.h"
 #include "beamguide/control/encoder.h"
 #include "beamguide/control/endpoint_follower.h"
 #include "beamguide/control/joint_feedback.h"
 #include "beamguide/control/nominal_model.h"
+#include "beamguide/control/recovery.h"
+#include "beamguide/control/search_pattern.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/control/theta1_estimator.h"
 
@@ -46,6 +52,7 @@ class Controller {
     EndpointFollower::Params follower;
     JointFeedbackController::Params joint;
     Supervisor::Params supervisor;
+    Recovery::Params reacquisition;  // endpoint mode: prediction and search while the beam is lost
 
     template <class V>
     void VisitFields(V& v) {
@@ -55,6 +62,7 @@ class Controller {
       v.Child("follower", follower);
       v.Child("joint", joint);
       v.Child("supervisor", supervisor);
+      v.Child("reacquisition", reacquisition);
     }
     void Validate() const;  // also the blocks' own Validate()
     ControlMode control_mode() const { return mode == "joint" ? ControlMode::kJoint : ControlMode::kEndpoint; }
@@ -69,11 +77,12 @@ class Controller {
     Eigen::Vector2d offset_T_m = Eigen::Vector2d::Zero();  // spot minus tool point (valid only)
     std::int64_t encoder1_count = 0;  // joint mode only
     std::int64_t encoder2_count = 0;
-    // the guidance system's announcements
-    Eigen::Vector2d beam_W_m = Eigen::Vector2d::Zero();   // where its beam lands now
+    // the guidance system's announcements (NaN: not announced at this level)
+    Eigen::Vector2d beam_W_m = Eigen::Vector2d::Zero();   // where its beam lands now (read at sightings)
     Eigen::Vector2d path_p_W_m = Eigen::Vector2d::Zero();  // programmed spot
     Eigen::Vector2d path_v_W_m_s = Eigen::Vector2d::Zero();
     Eigen::Vector2d target_W_m = Eigen::Vector2d::Zero();  // the segment's final location
+    SegmentAnnouncement segment;                            // level segment: its geometry and timing
   };
 
   struct Output {
@@ -82,11 +91,14 @@ class Controller {
     SupervisorMode mode = SupervisorMode::kTracking;            // endpoint mode
     double theta1_est_rad = 0.0;
     double theta2_est_rad = 0.0;
+    // the world-frame reference of the recovery law (NaN while tracking or stopped)
+    Eigen::Vector2d recovery_ref_W_m = NotAnnounced();
     // what goes to the drives
     Eigen::Vector2d qd_ref_rad_s() const { return qd_motion_rad_s + dither_rad_s; }
   };
 
-  Controller(const Params& params, const NominalModel& model);
+  // `sensor` sizes the search pattern (its field of view and frame period).
+  Controller(const Params& params, const NominalModel& model, const SensorModel& sensor = {});
 
   // Starts at the arm's first encoder reading, with the beam on the sensor at
   // the program's start point (theta1 from the inverse kinematics of it).
@@ -105,6 +117,7 @@ class Controller {
  private:
   Output DecideEndpoint(const Input& in);
   Output DecideJoint(const Input& in);
+  static Recovery::Announced AnnouncedOf(const Input& in);
 
   Params params_;
   NominalModel model_;
@@ -112,10 +125,12 @@ class Controller {
   EndpointFollower follower_;
   JointFeedbackController joint_;
   Supervisor supervisor_;
+  Recovery recovery_;
   Theta1Estimator theta1_;
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
   ActiveLaw previous_law_;
+  bool warm_follower_ = true;  // the follower runs beside the prediction: no reset at the return
   Eigen::Vector2d q_hold_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d q_est_ = Eigen::Vector2d::Zero();  // this tick's estimate (theta1, theta2)
   Eigen::Vector2d last_motion_ = Eigen::Vector2d::Zero();  // blended motion sent last tick

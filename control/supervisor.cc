@@ -11,19 +11,28 @@ const char* ToString(SupervisorMode mode) {
     case SupervisorMode::kLost: return "lost";
     case SupervisorMode::kReacquiring: return "reacquiring";
     case SupervisorMode::kSafeStop: return "safe_stop";
+    case SupervisorMode::kPredicting: return "predicting";
+    case SupervisorMode::kHeadingToTarget: return "heading_to_target";
+    case SupervisorMode::kSearching: return "searching";
   }
   return "unknown";
 }
 
-namespace {
-ActiveLaw LawOf(SupervisorMode mode) {
+bool Recovering(SupervisorMode mode) {
+  return mode == SupervisorMode::kLost || mode == SupervisorMode::kPredicting ||
+         mode == SupervisorMode::kHeadingToTarget || mode == SupervisorMode::kSearching;
+}
+
+ActiveLaw Supervisor::LawOf(SupervisorMode mode) const {
   switch (mode) {
     case SupervisorMode::kTracking: return ActiveLaw::kEndpoint;
     case SupervisorMode::kSafeStop: return ActiveLaw::kStop;
+    case SupervisorMode::kPredicting: return ActiveLaw::kPredict;
+    case SupervisorMode::kSearching: return ActiveLaw::kSearch;
+    case SupervisorMode::kReacquiring: return reacquire_law_;
     default: return ActiveLaw::kFallback;
   }
 }
-}  // namespace
 
 Supervisor::Supervisor(const Params& params)
     : params_(params),
@@ -35,7 +44,15 @@ Supervisor::Supervisor(const Params& params)
 ActiveLaw Supervisor::law() const { return LawOf(mode_); }
 
 void Supervisor::Transition(double time_s, SupervisorMode to, std::string reason) {
-  if (LawOf(to) != LawOf(mode_)) law_changed_ = true;
+  const ActiveLaw from_law = LawOf(mode_);
+  // a beam found while predicting or searching is servoed to where it is
+  // seen (kPredict re-anchored on the sightings); otherwise the paper's law
+  if (to == SupervisorMode::kReacquiring) {
+    reacquire_law_ = (mode_ == SupervisorMode::kPredicting || mode_ == SupervisorMode::kSearching)
+                         ? ActiveLaw::kPredict
+                         : ActiveLaw::kFallback;
+  }
+  if (LawOf(to) != from_law) law_changed_ = true;
   events_.push_back({time_s, mode_, to, std::move(reason)});
   mode_ = to;
 }
@@ -57,8 +74,12 @@ SupervisorMode Supervisor::Update(double time_s, bool valid) {
       }
       break;
     case SupervisorMode::kLost:
+    case SupervisorMode::kPredicting:
+    case SupervisorMode::kHeadingToTarget:
+    case SupervisorMode::kSearching:
       if (valid) {
-        Transition(time_s, SupervisorMode::kReacquiring, "beam seen again");
+        Transition(time_s, SupervisorMode::kReacquiring,
+                   mode_ == SupervisorMode::kSearching ? "beam found by the search" : "beam seen again");
       } else if (time_s - lost_since_s_ >= params_.lost_timeout_s) {
         Transition(time_s, SupervisorMode::kSafeStop,
                    "beam lost for " + std::to_string(time_s - lost_since_s_) + " s");
@@ -77,6 +98,13 @@ SupervisorMode Supervisor::Update(double time_s, bool valid) {
       break;
   }
   return mode_;
+}
+
+void Supervisor::Enter(double time_s, SupervisorMode to, std::string reason) {
+  // only from a recovery phase, to another one or to a safe stop
+  if (!Recovering(mode_) || to == mode_) return;
+  if (!Recovering(to) && to != SupervisorMode::kSafeStop) return;
+  Transition(time_s, to, std::move(reason));
 }
 
 Eigen::Vector2d Supervisor::Blend(double time_s, const Eigen::Vector2d& law_output) {

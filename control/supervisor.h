@@ -1,18 +1,26 @@
 // Supervisor: which law drives the arm, and bumpless switching between laws.
 //
 //   Tracking --(lose_after_misses consecutive misses)--> Lost
-//   Lost --(first good detection)--> Reacquiring
+//   Lost, Predicting, HeadingToTarget, Searching --(first good detection)--> Reacquiring
 //   Reacquiring --(reacquire_after_hits consecutive good detections)--> Tracking
 //   Reacquiring --(a miss)--> Lost
-//   Lost --(lost for lost_timeout_s)--> SafeStop        (beam never came back)
+//   Lost, Predicting, HeadingToTarget, Searching --(lost for lost_timeout_s)--> SafeStop
 //   SafeStop --(first good detection)--> Reacquiring
+// and, moved by the controller's recovery plan (control/recovery.h) with Enter():
+//   Lost --> Predicting (where the beam will be) or HeadingToTarget (the paper)
+//   Predicting --(prediction horizon passed)--> HeadingToTarget
+//   HeadingToTarget --(there, and no beam for search_wait_s)--> Searching
+//   Searching --(the pattern is over)--> SafeStop
 //
-// Tracking uses the endpoint follower (Eq. 1). Lost and Reacquiring use the
-// world-frame fallback (Eq. 2) toward the current segment's announced target:
-// the hysteresis keeps one good frame from switching back. SafeStop ramps the
-// speed references to zero. Every switch of law is bumpless: the difference
-// between the last sent reference and the new law's first output is faded out
-// linearly over blend_time_s. Every transition is an event (time, reason).
+// Tracking uses the endpoint follower (Eq. 1). Lost and HeadingToTarget use
+// the world-frame fallback (Eq. 2) toward the announced target, Predicting
+// Eq. (2) along the predicted beam, Searching Eq. (2) along the search
+// pattern; Reacquiring keeps the law it was found with (a beam found by
+// prediction or search is servoed to where it is seen): the hysteresis keeps
+// one good frame from switching back. SafeStop ramps the speed references to
+// zero. Every switch of law is bumpless: the difference between the last sent
+// reference and the new law's first output is faded out linearly over
+// blend_time_s. Every transition is an event (time, reason).
 #pragma once
 
 #include <Eigen/Core>
@@ -23,10 +31,17 @@
 
 namespace beamguide::control {
 
-enum class SupervisorMode { kTracking, kLost, kReacquiring, kSafeStop };
+// the first four names are those of the runs before prediction and search existed
+enum class SupervisorMode { kTracking, kLost, kReacquiring, kSafeStop, kPredicting, kHeadingToTarget, kSearching };
 const char* ToString(SupervisorMode mode);
 
-enum class ActiveLaw { kEndpoint, kFallback, kStop };
+// kFallback: Eq. (2) toward the target; kPredict: Eq. (2) along the predicted
+// (or, reacquiring, the sighted) beam; kSearch: Eq. (2) along the search pattern.
+enum class ActiveLaw { kEndpoint, kFallback, kStop, kPredict, kSearch };
+
+// The beam is not being tracked and the arm is on its own (every mode but
+// Tracking, Reacquiring and SafeStop).
+bool Recovering(SupervisorMode mode);
 
 struct SupervisorEvent {
   double time_s = 0.0;
@@ -67,6 +82,10 @@ class Supervisor {
   ActiveLaw law() const;
   SupervisorMode mode() const { return mode_; }
 
+  // A recovery phase decided by the controller's plan (only between the
+  // modes Recovering() names); an event like every other switch.
+  void Enter(double time_s, SupervisorMode to, std::string reason);
+
   // Passes the active law's output through the bumpless blend; returns what to send.
   Eigen::Vector2d Blend(double time_s, const Eigen::Vector2d& law_output_rad_s);
 
@@ -78,12 +97,14 @@ class Supervisor {
 
  private:
   void Transition(double time_s, SupervisorMode to, std::string reason);
+  ActiveLaw LawOf(SupervisorMode mode) const;
 
   Params params_;
   SupervisorMode mode_;
   int misses_ = 0;
   int hits_ = 0;
   double lost_since_s_;
+  ActiveLaw reacquire_law_ = ActiveLaw::kFallback;  // the law Reacquiring keeps
   std::vector<SupervisorEvent> events_;
 
   Eigen::Vector2d last_sent_ = Eigen::Vector2d::Zero();

@@ -10,6 +10,7 @@
 #include "beamguide/guidance/beam_manipulator.h"
 #include "beamguide/guidance/path_program.h"
 #include "beamguide/sim/arm/arm_plant.h"
+#include "beamguide/sim/loop/announcements.h"
 
 namespace beamguide::sim {
 
@@ -83,7 +84,7 @@ class ClosedLoop {
         manipulator_(s.guidance.manipulator),
         sensor_(MakeSensorChain(s.sensor, s.detector, Rng(s.seed).Split("sensor"))),
         detector_geometry_(sensor_->geometry()),
-        controller_(s.controller, s.NominalModel()),
+        controller_(s.controller, s.NominalModel(), SensorModelOf(s.sensor)),
         impulses_(s.disturbances) {
     InstallForces(s, plant_);
     manipulator_.Reset(program_.start_W());
@@ -173,10 +174,9 @@ class ClosedLoop {
     in.offset_T_m = sensed.offset_T_m;
     in.encoder1_count = sensed.state.encoder1_counts;
     in.encoder2_count = sensed.state.encoder2_counts;
-    in.beam_W_m = manipulator_.landing_W();
-    in.path_p_W_m = sensed.command.p_W;
-    in.path_v_W_m_s = sensed.command.v_W;
-    in.target_W_m = sensed.command.target_W;
+    // only what the scenario's level announces (sim/loop/announcements.h)
+    Announce(s_.guidance, controller_.mode() == control::ControlMode::kJoint, program_, sensed.command, sensed.valid,
+             manipulator_.landing_W(), in);
     return in;
   }
 
@@ -241,6 +241,8 @@ class ClosedLoop {
     row.target_x_m = in.command.target_W.x();
     row.target_y_m = in.command.target_W.y();
     row.deflection_m = in.state.tip_deflection_m;
+    row.ref_x_m = out.recovery_ref_W_m.x();
+    row.ref_y_m = out.recovery_ref_W_m.y();
     return row;
   }
 

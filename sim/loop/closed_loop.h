@@ -55,6 +55,7 @@ struct LoopSample {
   double tip_x_m = 0.0, tip_y_m = 0.0;    // true tip
   double target_x_m = 0.0, target_y_m = 0.0;  // announced final location
   double deflection_m = 0.0;              // tip bending along the flexible axis
+  double ref_x_m = 0.0, ref_y_m = 0.0;    // the recovery law's reference in W (NaN: none)
 };
 
 struct LoopEvent {

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "beamguide/common/config_reader.h"
+#include "beamguide/sim/loop/announcements.h"
 #include "beamguide/sim/loop/sensor_chain.h"
 
 namespace beamguide::sim {
@@ -22,6 +23,13 @@ void Disturbance::Validate() const {
   for (double x : force_n) RequireFinite(x, "disturbances.force_n");
   for (double x : amplitude_n) RequireFinite(x, "disturbances.amplitude_n");
   RequirePositive(frequency_hz, "disturbances.frequency_hz");
+}
+
+void GuidanceSetup::Validate() const {
+  if (announce != "final" && announce != "segment" && announce != "none") {
+    throw ConfigError("guidance.announce must be final, segment or none (got '" + announce + "')");
+  }
+  for (double x : announce_error_m) RequireFinite(x, "guidance.announce_error_m");
 }
 
 void SensorSetup::Validate() const {
@@ -71,6 +79,9 @@ void Scenario::Validate() const {
   WithKeyPrefix("", [&] { sensor.Validate(); });
   WithKeyPrefix("", [&] { CheckDetector(sensor, detector); });
   WithKeyPrefix("", [&] { controller.Validate(); });
+  guidance.Validate();
+  // the search's speed against what the sensor still catches
+  WithKeyPrefix("controller.", [&] { controller.reacquisition.search.Validate(SensorModelOf(sensor)); });
   WithKeyPrefix("controller.", [&] { controller.follower.ValidateFor(control_period_s); });
   if (controller.control_mode() == control::ControlMode::kJoint && !arm.plant.joint1.encoder_enabled) {
     throw ConfigError("controller.mode joint needs arm.joint1.encoder_enabled: true");

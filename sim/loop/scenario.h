@@ -10,6 +10,8 @@
 //     start_at_tip: true            # program start_m := the tip's initial position
 //     program: {...guidance::PathProgram keys...}
 //     manipulator: {...guidance::BeamManipulator::Params keys...}
+//     announce: final               # final | segment | none: what the controller is told
+//     announce_error_m: [0, 0]      # a fault: the announcements are off by this
 //   sensor:
 //     type: camera                  # camera | psd | quad-cell
 //     camera: {...}  psd: {...}  quad_cell: {...}   (sim/optics renderer params; only
@@ -22,6 +24,8 @@
 //     theta2_interpolation: true    # endpoint mode: read the coarse encoder between its edges
 //                                   # (control::EncoderInterpolator) for Eq. (2) and the theta1 anchor
 //     follower: {...}  joint: {...}  supervisor: {...}   (control::Controller::Params)
+//     reacquisition: {prediction_horizon_s, search_wait_s, predictor: {...}, search: {...}}
+//                                   # control/recovery.h: prediction and search while lost
 //   disturbances:
 //     - {type: impulse, time_s: 0.5, impulse_n_s: [0, 0.05], frame: tool}
 //     - {type: step, time_s: 0.5, force_n: [0, 5], frame: tool}
@@ -115,13 +119,22 @@ struct GuidanceSetup {
   bool start_at_tip = true;  // the program's start_m := the tip's initial position
   guidance::PathProgram::Params program;
   guidance::BeamManipulator::Params manipulator;
+  // what the guidance system tells the controller (sim/loop/announcements.h):
+  // final (the paper: the segment's final location) | segment (its geometry
+  // and timing too) | none (nothing: the controller predicts from what it saw)
+  std::string announce = "final";
+  // a fault: everything announced about the path is off by this (the beam is not)
+  std::array<double, 2> announce_error_m{0.0, 0.0};
 
   template <class V>
   void VisitFields(V& v) {
     v("start_at_tip", start_at_tip);
     v.Child("program", program);
     v.Child("manipulator", manipulator);
+    v("announce", announce);
+    v("announce_error_m", announce_error_m);
   }
+  void Validate() const;
 };
 
 // The end-effector sensor: its type and that type's renderer params.

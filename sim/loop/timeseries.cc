@@ -19,7 +19,7 @@ const std::vector<TimeSeriesColumn>& TimeSeriesColumns() {
   // clang-format off
   static const std::vector<TimeSeriesColumn> columns = {
       {"time_s", "s", "control tick time", true, [](const LoopSample& r) { return CsvNumber(r.time_s); }},
-      {"mode", "", "supervisor mode (tracking, lost, reacquiring, safe_stop) or joint", false,
+      {"mode", "", "supervisor mode (tracking, lost, predicting, heading_to_target, searching, reacquiring, safe_stop) or joint", false,
        [](const LoopSample& r) { return std::string(r.joint_control ? "joint" : control::ToString(r.mode)); }},
       {"beam_on", "", "1: the guidance system's beam is on", true, [](const LoopSample& r) { return Flag(r.beam_on); }},
       {"true_x_m", "m", "true beam offset on the detector along link 2", true, [](const LoopSample& r) { return CsvNumber(r.true_x_m); }},
@@ -47,6 +47,8 @@ const std::vector<TimeSeriesColumn>& TimeSeriesColumns() {
       {"target_x_m", "m", "announced final location of the segment (x)", true, [](const LoopSample& r) { return CsvNumber(r.target_x_m); }},
       {"target_y_m", "m", "announced final location (y)", true, [](const LoopSample& r) { return CsvNumber(r.target_y_m); }},
       {"deflection_m", "m", "tip bending along the flexible axis", true, [](const LoopSample& r) { return CsvNumber(r.deflection_m); }},
+      {"ref_x_m", "m", "the recovery law's reference while the beam is lost (x; empty when none)", true, [](const LoopSample& r) { return CsvNumber(r.ref_x_m); }},
+      {"ref_y_m", "m", "the recovery law's reference (y)", true, [](const LoopSample& r) { return CsvNumber(r.ref_y_m); }},
   };
   // clang-format on
   return columns;

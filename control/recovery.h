@@ -1,0 +1,107 @@
+// Recovery: what the arm does while it does not track the beam, phase by
+// phase (the supervisor's Lost, Predicting, HeadingToTarget, Searching; the
+// laws are all Eq. (2) in the world frame, on the coarse theta2 and the
+// theta1 estimated from the last sighting, control/theta1_estimator.h).
+//
+//   lost        the supervisor declared the loss. With the announced final
+//               location only (guidance.announce: final), the paper: head
+//               there (Eq. (2), JointFeedbackController::MoveTo). With the
+//               current segment announced, or nothing announced: predict.
+//   predicting  follow where the beam will be, JointFeedbackController::Track
+//               along the announced segment (its geometry and timing: exact
+//               but for the guidance system's own errors) or, with nothing
+//               announced, along the beam's motion extrapolated from the last
+//               sightings (control/beam_predictor.h). After
+//               prediction_horizon_s from the last sighting the prediction
+//               is not trusted: head to the announced target (or, with
+//               nothing announced, to the last prediction).
+//   heading     Eq. (2) toward that place. Once the tip is within a quarter
+//               of the detector's field of view of it and the beam has not
+//               been seen there for search_wait_s, the beam is not where it
+//               was expected: search.
+//   searching   an expanding square spiral about that place
+//               (control/search_pattern.h), then safe stop.
+// A beam seen while predicting or searching is servoed to where it is seen
+// (Track toward the last sighting moving at the predicted velocity) until the
+// supervisor's hysteresis hands over to the follower.
+//
+// Bound for a beam that never returns: safe stop at most
+//   prediction_horizon_s + (distance to the target) / max_tool_speed_m_s
+//   + max_tool_speed_m_s / max_tool_accel_m_s2 + search_wait_s + search.max_time_s
+// after the last sighting (and never later than supervisor.lost_timeout_s).
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+
+#include "beamguide/control/announcement.h"
+#include "beamguide/control/beam_predictor.h"
+#include "beamguide/control/search_pattern.h"
+#include "beamguide/control/supervisor.h"
+
+namespace beamguide::control {
+
+class Recovery {
+ public:
+  struct Params {
+    double prediction_horizon_s = 1.0;  // trust a prediction this long after the last sighting
+    double search_wait_s = 1.0;         // at the expected place without the beam this long: search
+    BeamPredictor::Params predictor;
+    SearchPattern::Params search;
+
+    template <class V>
+    void VisitFields(V& v) {
+      v("prediction_horizon_s", prediction_horizon_s);
+      v("search_wait_s", search_wait_s);
+      v.Child("predictor", predictor);
+      v.Child("search", search);
+    }
+    void Validate() const {
+      RequireNonNegative(prediction_horizon_s, "reacquisition.prediction_horizon_s");
+      RequireNonNegative(search_wait_s, "reacquisition.search_wait_s");
+      predictor.Validate();
+      search.Validate();
+    }
+  };
+
+  // What the guidance system announced this tick (NaN / not announced as its level says).
+  struct Announced {
+    Eigen::Vector2d target_W = NotAnnounced();
+    const SegmentAnnouncement* segment = nullptr;  // nullptr: not announced
+  };
+
+  Recovery(const Params& params, const SensorModel& sensor);
+
+  // A fresh sighting of the beam at p_W.
+  void Observe(double t_s, const Eigen::Vector2d& p_W);
+  // Moves the supervisor through the recovery phases; tip_W is where the
+  // controller's estimates put the tip.
+  void Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W, Supervisor& supervisor);
+  // The world-frame reference of the law `law` in mode `mode`.
+  BeamState Reference(double t_s, const Announced& a, ActiveLaw law, SupervisorMode mode) const;
+  // Where kFallback heads: the announced target, or what replaces it.
+  Eigen::Vector2d HeadingTarget(const Announced& a) const;
+  // The beam's velocity now as the controller knows it (feed-forward with
+  // nothing announced): the segment's, else extrapolated, else zero.
+  Eigen::Vector2d BeamVelocity(double t_s, const Announced& a) const;
+
+  const BeamPredictor& predictor() const { return predictor_; }
+  const SearchPattern& search() const { return search_; }
+  const SensorModel& sensor() const { return sensor_; }
+
+ private:
+  bool CanPredict(const Announced& a) const;
+
+  Params params_;
+  SensorModel sensor_;
+  BeamPredictor predictor_;
+  SearchPattern search_;
+  bool in_gap_ = false;          // lost since the last sighting: the next one restarts the fit
+  bool sighted_in_gap_ = false;  // a sighting since the loss (a glimpse while reacquiring)
+  bool searched_ = false;        // a search ran since the last tracking
+  Eigen::Vector2d hold_W_ = Eigen::Vector2d::Zero();  // heading target when none is announced
+  double arrived_s_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+}  // namespace beamguide::control
