@@ -109,6 +109,11 @@ int Run(const RunOptions& o) {
   if (m.losses > 0) {
     std::printf("  beam lost %d time(s), first at %.3f s; %s\n", m.losses, m.lost_at_s,
                 m.reacquired ? ("reacquired at " + std::to_string(m.reacquired_at_s) + " s").c_str() : "not reacquired");
+    PrintMetric("time without tracking", m.time_without_tracking_s, "s");
+    PrintMetric("worst error while not tracking", m.max_error_untracked_mm, "mm");
+    PrintMetric("beam back on to tracking (longest)", m.return_to_tracking_s, "s");
+    if (m.search_path_m > 0.0) PrintMetric("search path", m.search_path_m, "m");
+    if (m.safe_stop_at_s >= 0.0) std::printf("  safe stop at %.3f s\n", m.safe_stop_at_s);
   }
   PrintMetric("real-time factor", m.realtime_factor, "x");
   std::printf("run folder: %s\n", o.out.c_str());

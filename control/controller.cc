@@ -49,7 +49,9 @@ void Controller::Estimate(const Input& in) {
   // theta1 from the sighting (no joint-1 encoder)
   if (in.detection_valid && in.detection_fresh) {
     theta1_.Anchor(in.beam_W_m, in.offset_T_m, q_est_[1]);
-    recovery_.Observe(in.time_s, in.beam_W_m);
+    const Eigen::Vector2d q(theta1_.theta1_rad(), q_est_[1]);
+    const Eigen::Vector2d seen_W = ForwardKinematics(model_.geometry, q) + ToolToWorld(q.sum(), in.offset_T_m);
+    recovery_.Observe(in.time_s, in.beam_W_m, seen_W);
   }
   q_est_[0] = theta1_.theta1_rad();
 }
@@ -70,7 +72,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   const double theta2 = q_est_[1];
   const Eigen::Vector2d q(theta1_.theta1_rad(), theta2);
   const Recovery::Announced announced = AnnouncedOf(in);
-  supervisor_.Update(in.time_s, in.detection_valid);
+  supervisor_.Update(in.time_s, in.detection_valid, recovery_.ReadyToTrack(in.offset_T_m));
   recovery_.Plan(in.time_s, announced, ForwardKinematics(model_.geometry, q), supervisor_);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();

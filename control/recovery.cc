@@ -19,8 +19,10 @@ Recovery::Recovery(const Params& params, const SensorModel& sensor)
   params_.search.Validate(sensor_);
 }
 
-void Recovery::Observe(double t_s, const Eigen::Vector2d& p_W) {
+void Recovery::Observe(double t_s, const Eigen::Vector2d& p_W, const Eigen::Vector2d& seen_W) {
   predictor_.Observe(t_s, p_W, in_gap_);
+  seen_W_ = seen_W;
+  seen_s_ = t_s;
   if (in_gap_) sighted_in_gap_ = true;
   in_gap_ = false;
 }
@@ -32,7 +34,7 @@ bool Recovery::CanPredict(const Announced& a) const {
 
 Eigen::Vector2d Recovery::HeadingTarget(const Announced& a) const {
   // after a search, the place the beam was last glimpsed beats the announcement
-  if (searched_ && sighted_in_gap_) return predictor_.last_sighting_W();
+  if (searched_ && sighted_in_gap_) return seen_W_;
   return IsAnnounced(a.target_W) ? a.target_W : hold_W_;
 }
 
@@ -48,7 +50,7 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
   const double since_sighting = t_s - predictor_.last_sighting_s();
   switch (mode) {
     case SupervisorMode::kLost:
-      if (CanPredict(a) && predictor_.valid() && since_sighting < params_.prediction_horizon_s && !searched_) {
+      if (CanPredict(a) && predictor_.valid() && since_sighting < Horizon(a) && !searched_) {
         sup.Enter(t_s, SupervisorMode::kPredicting,
                   a.segment ? "along the announced segment" : "from the last sightings");
       } else {
@@ -60,11 +62,11 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
       }
       break;
     case SupervisorMode::kPredicting:
-      if (since_sighting >= params_.prediction_horizon_s) {
+      if (since_sighting >= Horizon(a)) {
         hold_W_ = Reference(t_s, a, ActiveLaw::kPredict, mode).p_W;
         arrived_s_ = std::nan("");
         sup.Enter(t_s, SupervisorMode::kHeadingToTarget,
-                  "prediction horizon " + Fixed(params_.prediction_horizon_s, "%.3g") + " s passed: " +
+                  "prediction horizon " + Fixed(Horizon(a), "%.3g") + " s passed: " +
                       (IsAnnounced(a.target_W) ? "to the announced final location" : "to the last prediction"));
       }
       break;
@@ -103,7 +105,7 @@ BeamState Recovery::Reference(double t_s, const Announced& a, ActiveLaw law, Sup
   if (mode == SupervisorMode::kReacquiring && sighted_in_gap_) {
     BeamState b;
     b.v_W = BeamVelocity(t_s, a);
-    b.p_W = predictor_.last_sighting_W() + b.v_W * (t_s - predictor_.last_sighting_s());
+    b.p_W = seen_W_ + b.v_W * (t_s - seen_s_);
     return b;
   }
   return a.segment ? a.segment->At(t_s) : predictor_.Predict(t_s);

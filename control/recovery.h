@@ -11,10 +11,16 @@
 //               along the announced segment (its geometry and timing: exact
 //               but for the guidance system's own errors) or, with nothing
 //               announced, along the beam's motion extrapolated from the last
-//               sightings (control/beam_predictor.h). After
-//               prediction_horizon_s from the last sighting the prediction
-//               is not trusted: head to the announced target (or, with
-//               nothing announced, to the last prediction).
+//               sightings (control/beam_predictor.h). After a horizon
+//               from the last sighting the prediction is not trusted: head
+//               to the announced target (or, with nothing announced, stop at
+//               the last prediction). The horizons differ: the announced
+//               segment is exact but for the dead-reckoned joint angles
+//               (prediction_horizon_s, 1 s); an extrapolation errs by
+//               a tau^2 / 2 for a change of acceleration a it did not see
+//               (extrapolation_horizon_s, 0.15 s: a 0.5 m/s^2 stop unseen
+//               leaves the beam 5.6 mm from the prediction, still inside
+//               half the paper camera's 12.8 mm when it comes back there).
 //   heading     Eq. (2) toward that place. Once the tip is within a quarter
 //               of the detector's field of view of it and the beam has not
 //               been seen there for search_wait_s, the beam is not where it
@@ -22,11 +28,12 @@
 //   searching   an expanding square spiral about that place
 //               (control/search_pattern.h), then safe stop.
 // A beam seen while predicting or searching is servoed to where it is seen
-// (Track toward the last sighting moving at the predicted velocity) until the
-// supervisor's hysteresis hands over to the follower.
+// (Track toward the last sighting, in the frame of the controller's own
+// estimates, moving at the predicted velocity) until the supervisor's
+// hysteresis hands over to the follower.
 //
 // Bound for a beam that never returns: safe stop at most
-//   prediction_horizon_s + (distance to the target) / max_tool_speed_m_s
+//   horizon + (distance to the target) / max_tool_speed_m_s
 //   + max_tool_speed_m_s / max_tool_accel_m_s2 + search_wait_s + search.max_time_s
 // after the last sighting (and never later than supervisor.lost_timeout_s).
 #pragma once
@@ -45,20 +52,23 @@ namespace beamguide::control {
 class Recovery {
  public:
   struct Params {
-    double prediction_horizon_s = 1.0;  // trust a prediction this long after the last sighting
-    double search_wait_s = 1.0;         // at the expected place without the beam this long: search
+    double prediction_horizon_s = 1.0;     // trust the announced segment this long after the last sighting
+    double extrapolation_horizon_s = 0.15; // ... and the sightings' extrapolation this long
+    double search_wait_s = 1.0;            // at the expected place without the beam this long: search
     BeamPredictor::Params predictor;
     SearchPattern::Params search;
 
     template <class V>
     void VisitFields(V& v) {
       v("prediction_horizon_s", prediction_horizon_s);
+      v("extrapolation_horizon_s", extrapolation_horizon_s);
       v("search_wait_s", search_wait_s);
       v.Child("predictor", predictor);
       v.Child("search", search);
     }
     void Validate() const {
       RequireNonNegative(prediction_horizon_s, "reacquisition.prediction_horizon_s");
+      RequireNonNegative(extrapolation_horizon_s, "reacquisition.extrapolation_horizon_s");
       RequireNonNegative(search_wait_s, "reacquisition.search_wait_s");
       predictor.Validate();
       search.Validate();
@@ -73,8 +83,11 @@ class Recovery {
 
   Recovery(const Params& params, const SensorModel& sensor);
 
-  // A fresh sighting of the beam at p_W.
-  void Observe(double t_s, const Eigen::Vector2d& p_W);
+  // A fresh sighting of the beam at p_W (the guidance system's position,
+  // for the prediction) and seen_W (where the controller's own estimates put
+  // it: the tool point from theta1, coarse theta2, plus the measured offset;
+  // servoing to it closes the loop on the measurement itself).
+  void Observe(double t_s, const Eigen::Vector2d& p_W, const Eigen::Vector2d& seen_W);
   // Moves the supervisor through the recovery phases; tip_W is where the
   // controller's estimates put the tip.
   void Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W, Supervisor& supervisor);
@@ -86,12 +99,23 @@ class Recovery {
   // nothing announced): the segment's, else extrapolated, else zero.
   Eigen::Vector2d BeamVelocity(double t_s, const Announced& a) const;
 
+  // Whether the follower may take over: always, but for a beam found by the
+  // search, which is first brought within a tenth of the field of view of
+  // the tool point (at the search's speed a spot seen at the edge would be
+  // lost again by the follower's first move).
+  bool ReadyToTrack(const Eigen::Vector2d& offset_T_m) const {
+    return !searched_ || offset_T_m.norm() <= 0.1 * sensor_.fov_m;
+  }
+
   const BeamPredictor& predictor() const { return predictor_; }
   const SearchPattern& search() const { return search_; }
   const SensorModel& sensor() const { return sensor_; }
 
  private:
   bool CanPredict(const Announced& a) const;
+  double Horizon(const Announced& a) const {
+    return a.segment ? params_.prediction_horizon_s : params_.extrapolation_horizon_s;
+  }
 
   Params params_;
   SensorModel sensor_;
@@ -102,6 +126,8 @@ class Recovery {
   bool searched_ = false;        // a search ran since the last tracking
   Eigen::Vector2d hold_W_ = Eigen::Vector2d::Zero();  // heading target when none is announced
   double arrived_s_ = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Vector2d seen_W_ = Eigen::Vector2d::Zero();  // the last sighting in the estimates' frame
+  double seen_s_ = 0.0;
 };
 
 }  // namespace beamguide::control

@@ -18,10 +18,10 @@
 // overlap_fraction) W (the part of W a spot is not clipped in):
 //   v t_d + v^2 / (2 a) <= W_u   ->   v <= a (sqrt(t_d^2 + 2 W_u / a) - t_d).
 // With the paper's camera (W = 12.8 mm, 0.8 ms frames, 0.3 ms readout), the
-// default overlap of 0.25 and 1 m/s^2: 0.137 m/s; the default 0.08 m/s
-// leaves 40% of it for the arm's lag and the link's bending. Motion blur
-// over an exposure of 0.5 ms at that speed is 40 um, a quarter of the
-// beam's sigma (0.15 mm).
+// default overlap of 0.3 and 2 m/s^2: 0.187 m/s; the default 0.15 m/s
+// leaves a fifth of it for the arm's lag and the link's bending (2 m/s^2
+// bends the 6 Hz link by ~1.3 mm, a tenth of W). Motion blur over an
+// exposure of 0.5 ms at that speed is 75 um, half the beam's sigma.
 #pragma once
 
 #include <Eigen/Core>
@@ -42,9 +42,9 @@ struct SensorModel {
 class SearchPattern {
  public:
   struct Params {
-    double overlap_fraction = 0.25;  // of the field of view, between neighbouring strips
-    double speed_m_s = 0.08;         // cruise speed along a leg (<= SpeedBound)
-    double accel_m_s2 = 1.0;         // at both ends of every leg
+    double overlap_fraction = 0.3;   // of the field of view, between neighbouring strips
+    double speed_m_s = 0.15;         // cruise speed along a leg (<= SpeedBound)
+    double accel_m_s2 = 2.0;         // at both ends of every leg
     double max_radius_m = 0.03;      // half side of the square searched
     double max_time_s = 10.0;        // the pattern ends after this long at most
 

@@ -57,7 +57,7 @@ void Supervisor::Transition(double time_s, SupervisorMode to, std::string reason
   mode_ = to;
 }
 
-SupervisorMode Supervisor::Update(double time_s, bool valid) {
+SupervisorMode Supervisor::Update(double time_s, bool valid, bool ready_to_track) {
   if (valid) {
     ++hits_;
     misses_ = 0;
@@ -88,7 +88,7 @@ SupervisorMode Supervisor::Update(double time_s, bool valid) {
     case SupervisorMode::kReacquiring:
       if (!valid) {
         Transition(time_s, SupervisorMode::kLost, "lost again while reacquiring");
-      } else if (hits_ >= params_.reacquire_after_hits) {
+      } else if (hits_ >= params_.reacquire_after_hits && ready_to_track) {
         Transition(time_s, SupervisorMode::kTracking,
                    std::to_string(hits_) + " consecutive good detections");
       }

@@ -2,7 +2,7 @@
 //
 //   Tracking --(lose_after_misses consecutive misses)--> Lost
 //   Lost, Predicting, HeadingToTarget, Searching --(first good detection)--> Reacquiring
-//   Reacquiring --(reacquire_after_hits consecutive good detections)--> Tracking
+//   Reacquiring --(reacquire_after_hits consecutive good detections, and ready)--> Tracking
 //   Reacquiring --(a miss)--> Lost
 //   Lost, Predicting, HeadingToTarget, Searching --(lost for lost_timeout_s)--> SafeStop
 //   SafeStop --(first good detection)--> Reacquiring
@@ -78,7 +78,9 @@ class Supervisor {
   explicit Supervisor(const Params& params);
 
   // Feeds one control tick's detection result; returns the mode for this tick.
-  SupervisorMode Update(double time_s, bool detection_valid);
+  // `ready_to_track` false holds Reacquiring after its hits (the recovery
+  // plan still brings a beam found far off the centre closer).
+  SupervisorMode Update(double time_s, bool detection_valid, bool ready_to_track = true);
   ActiveLaw law() const;
   SupervisorMode mode() const { return mode_; }
 

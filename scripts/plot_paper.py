@@ -46,7 +46,7 @@ def two_panel(out, keys, labels, title, name, error_column="true_y_mm"):
         c = load(out, key)
         a1.plot(c["time_s"], c[error_column], lw=1.0, label=label)
         a2.plot(c["time_s"], c["qd2_motion_rad_s"], lw=1.0, label=label)
-        lost = [t for t, m in zip(c["time_s"], c["mode"]) if m in ("lost", "reacquiring", "safe_stop")]
+        lost = [t for t, m in zip(c["time_s"], c["mode"]) if m not in ("tracking", "joint")]
         if lost:
             for a in (a1, a2):
                 a.axvspan(min(lost), max(lost), color="0.9", zorder=0)

@@ -3,7 +3,10 @@
 
 error.png: true beam offset along the flexible axis (y) and along link 2 (x)
 against time, with the 0.12 mm settling band; speed_ref.png: the joint speed
-references (the paper's Figs. 6 and 9 show joint 2's).
+references (the paper's Figs. 6 and 9 show joint 2's). Both shade the phases
+of a loss (lost, predicting, heading to target, searching, reacquiring, safe
+stop). path.png, when the beam was lost: the beam, the tip and the recovery
+law's reference on the work plane.
 """
 import sys
 from pathlib import Path
@@ -16,17 +19,29 @@ import matplotlib.pyplot as plt  # noqa: E402
 from timeseries import read_timeseries  # noqa: E402  (scripts/timeseries.py)
 
 
+# the phases of a loss (events.csv has each switch), one shade each
+PHASE_COLORS = {
+    "lost": "0.75",
+    "predicting": "#cfe3f7",
+    "heading_to_target": "#fde2c4",
+    "searching": "#f7cfd8",
+    "reacquiring": "#d5efd0",
+    "safe_stop": "0.6",
+}
+
+
 def shade_modes(ax, c):
-    """Grey background wherever the controller was not tracking the beam."""
+    """A coloured background for every phase in which the beam was not tracked."""
     t, mode = c["time_s"], c["mode"]
-    start = None
-    for i, m in enumerate(mode):
-        off = m not in ("tracking", "joint")
-        if off and start is None:
-            start = t[i]
-        if (not off or i == len(mode) - 1) and start is not None:
-            ax.axvspan(start, t[i], color="0.9", zorder=0)
-            start = None
+    start, current, seen = None, None, set()
+    for i, m in enumerate(list(mode) + ["tracking"]):
+        if m != current:
+            if current in PHASE_COLORS and start is not None:
+                end = t[min(i, len(t) - 1)]
+                label = None if current in seen else current.replace("_", " ")
+                ax.axvspan(start, end, color=PHASE_COLORS[current], zorder=0, label=label)
+                seen.add(current)
+            start, current = (t[i] if i < len(t) else None), m
 
 
 def main(folder):
@@ -43,7 +58,7 @@ def main(folder):
         ax.axhline(b, color="k", ls=":", lw=0.8)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("tip error (mm)")
-    ax.set_title(f"{Path(folder).name}: beam offset on the detector (grey: beam not tracked)")
+    ax.set_title(f"{Path(folder).name}: beam offset on the detector (shaded: beam not tracked)")
     ax.legend(loc="upper right")
     ax.grid(alpha=0.3)
     fig.tight_layout()
@@ -62,6 +77,22 @@ def main(folder):
     fig.tight_layout()
     fig.savefig(Path(folder) / "speed_ref.png", dpi=110)
     plt.close(fig)
+
+    if "ref_x_m" in c and any(m in PHASE_COLORS for m in c["mode"]):
+        fig, ax = plt.subplots(figsize=(6, 6))
+        mm = lambda k: [1e3 * x for x in c[k]]  # noqa: E731
+        ax.plot(mm("beam_x_m"), mm("beam_y_m"), lw=1.0, label="beam")
+        ax.plot(mm("tip_x_m"), mm("tip_y_m"), lw=1.0, label="tip")
+        ax.plot(mm("ref_x_m"), mm("ref_y_m"), lw=0.8, ls="--", label="recovery reference")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.set_title(f"{Path(folder).name}: on the work plane")
+        ax.legend(loc="best")
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(Path(folder) / "path.png", dpi=110)
+        plt.close(fig)
     return 0
 
 

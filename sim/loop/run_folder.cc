@@ -49,6 +49,11 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["reacquired"] = m.reacquired;
   j["lost_at_s"] = JsonNumber(m.lost_at_s >= 0 ? m.lost_at_s : NAN);
   j["reacquired_at_s"] = JsonNumber(m.reacquired_at_s >= 0 ? m.reacquired_at_s : NAN);
+  j["time_without_tracking_s"] = JsonNumber(m.time_without_tracking_s);
+  j["max_error_untracked_mm"] = JsonNumber(m.max_error_untracked_mm);
+  j["return_to_tracking_s"] = JsonNumber(m.return_to_tracking_s);
+  j["search_path_m"] = JsonNumber(m.search_path_m);
+  j["safe_stop_at_s"] = JsonNumber(m.safe_stop_at_s >= 0 ? m.safe_stop_at_s : NAN);
   j["realtime_factor"] = m.realtime_factor;
   j["frames"] = r.timing.frames;
   j["timing_s"] = {{"physics", r.timing.physics_s}, {"render", r.timing.render_s}, {"detect", r.timing.detect_s},

@@ -1,12 +1,61 @@
 #include "beamguide/sim/loop/run_metrics.h"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 #include "beamguide/control/supervisor.h"
 #include "beamguide/sim/loop/metrics.h"
 
 namespace beamguide::sim {
+
+namespace {
+
+// the loss and re-acquisition numbers, from the modes and the beam's switches
+void Recovery(const RunResult& r, RunMetrics& m) {
+  using control::SupervisorMode;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const double end = r.samples.back().time_s;
+  // time without tracking and the worst error then, sample by sample
+  bool lost = false;
+  double worst = 0.0, untracked = 0.0;
+  for (std::size_t i = 0; i < r.samples.size(); ++i) {
+    const LoopSample& row = r.samples[i];
+    if (row.joint_control) return;
+    const bool tracking = row.mode == SupervisorMode::kTracking;
+    if (!tracking) {
+      lost = true;
+      worst = std::max(worst, std::hypot(row.true_x_m, row.true_y_m));
+      if (i + 1 < r.samples.size()) untracked += r.samples[i + 1].time_s - row.time_s;
+    }
+    if (row.mode == SupervisorMode::kSearching && i > 0) {
+      const LoopSample& before = r.samples[i - 1];
+      m.search_path_m += std::hypot(row.tip_x_m - before.tip_x_m, row.tip_y_m - before.tip_y_m);
+    }
+  }
+  m.time_without_tracking_s = untracked;
+  m.max_error_untracked_mm = lost ? 1e3 * worst : kNaN;
+  // from each return of the beam (after it went off) to the next switch into tracking
+  m.return_to_tracking_s = kNaN;
+  double off_at = kNaN;
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const LoopEvent& e = r.events[i];
+    if (e.kind == "mode" && e.to_mode == SupervisorMode::kSafeStop && m.safe_stop_at_s < 0.0) m.safe_stop_at_s = e.time_s;
+    if (e.kind == "beam_off") off_at = e.time_s;
+    if (e.kind != "beam_on" || std::isnan(off_at)) continue;
+    double back = end;
+    for (std::size_t j = i + 1; j < r.events.size(); ++j) {
+      if (r.events[j].kind == "mode" && r.events[j].to_mode == SupervisorMode::kTracking) {
+        back = r.events[j].time_s;
+        break;
+      }
+    }
+    const double wait = back - e.time_s;
+    m.return_to_tracking_s = std::isnan(m.return_to_tracking_s) ? wait : std::max(m.return_to_tracking_s, wait);
+  }
+}
+
+}  // namespace
 
 RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -62,6 +111,7 @@ RunMetrics ComputeMetrics(const Scenario& s, const RunResult& r) {
       if (m.lost_at_s >= 0.0 && m.reacquired_at_s < 0.0) m.reacquired_at_s = e.time_s;
     }
   }
+  Recovery(r, m);
   m.realtime_factor = r.timing.wall_s > 0.0 ? r.timing.simulated_s / r.timing.wall_s : 0.0;
   return m;
 }

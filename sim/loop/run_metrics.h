@@ -26,6 +26,13 @@ struct RunMetrics {
   double lost_at_s = -1.0;           // first loss (-1: none)
   double reacquired_at_s = -1.0;     // first return to tracking after it (-1: none)
   double realtime_factor = 0.0;      // simulated seconds per wall second
+  // loss and re-acquisition (docs/reacquisition.md)
+  double time_without_tracking_s = 0.0;  // summed over every loss: from the loss to tracking again (or the end)
+  double max_error_untracked_mm = 0.0;   // worst |e| while not tracking, after the first loss (NaN: no loss)
+  double return_to_tracking_s = 0.0;     // longest wait from the beam coming back on to tracking
+                                         // (NaN: it never came back; past the end counts to the end)
+  double search_path_m = 0.0;            // path of the true tip while searching
+  double safe_stop_at_s = -1.0;          // first safe stop (-1: none)
 };
 
 // A run without samples gives the defaults above (all 0, no loss).

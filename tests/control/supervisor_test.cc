@@ -104,5 +104,41 @@ TEST(Supervisor, BadParametersNameTheField) {
   EXPECT_THROW(Supervisor s(p), ConfigError);
 }
 
+// The recovery phases: entered by the plan, left by a sighting; a beam found
+// while predicting or searching keeps the prediction's law while reacquiring,
+// one found heading to the target the paper's.
+TEST(Supervisor, RecoveryPhasesAndTheLawTheyKeep) {
+  Supervisor s(TestParams());
+  double t = 0.0;
+  for (int i = 0; i < 3; ++i) s.Update(t += kDt, false);
+  ASSERT_EQ(s.mode(), SupervisorMode::kLost);
+  s.Enter(t, SupervisorMode::kPredicting, "test");
+  EXPECT_EQ(s.law(), ActiveLaw::kPredict);
+  s.Enter(t, SupervisorMode::kTracking, "not a recovery phase");  // refused
+  EXPECT_EQ(s.mode(), SupervisorMode::kPredicting);
+  s.Update(t += kDt, true);
+  EXPECT_EQ(s.mode(), SupervisorMode::kReacquiring);
+  EXPECT_EQ(s.law(), ActiveLaw::kPredict);
+  s.Update(t += kDt, false);  // lost again
+  s.Enter(t, SupervisorMode::kHeadingToTarget, "test");
+  EXPECT_EQ(s.law(), ActiveLaw::kFallback);
+  s.Enter(t, SupervisorMode::kSearching, "test");
+  EXPECT_EQ(s.law(), ActiveLaw::kSearch);
+  s.Update(t += kDt, true);
+  EXPECT_EQ(s.events().back().reason, "beam found by the search");
+  EXPECT_EQ(s.law(), ActiveLaw::kPredict);
+  // held in reacquiring until the plan is ready, then tracking
+  for (int i = 0; i < 6; ++i) s.Update(t += kDt, true, false);
+  EXPECT_EQ(s.mode(), SupervisorMode::kReacquiring);
+  s.Update(t += kDt, true, true);
+  EXPECT_EQ(s.mode(), SupervisorMode::kTracking);
+  // a search that ends stops safely
+  for (int i = 0; i < 3; ++i) s.Update(t += kDt, false);
+  s.Enter(t, SupervisorMode::kSearching, "test");
+  s.Enter(t, SupervisorMode::kSafeStop, "search over");
+  EXPECT_EQ(s.law(), ActiveLaw::kStop);
+  EXPECT_STREQ(ToString(SupervisorMode::kHeadingToTarget), "heading_to_target");
+}
+
 }  // namespace
 }  // namespace beamguide::control

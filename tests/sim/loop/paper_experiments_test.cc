@@ -123,7 +123,7 @@ TEST(PaperMechanisms, CoarseEncoderFallbackArrivesWithoutChatter) {
     Arrival a;
     double previous = 0.0;
     for (const auto& row : r.samples) {
-      if (row.mode != control::SupervisorMode::kLost) continue;
+      if (row.mode != control::SupervisorMode::kHeadingToTarget) continue;  // the paper's lost phase
       if (row.time_s > 2.3) {  // the interruption ends at 2.6 s; the move ends ~2.0 s
         a.worst_mm = std::max(a.worst_mm, 1e3 * std::hypot(row.tip_x_m - row.target_x_m, row.tip_y_m - row.target_y_m));
       }
