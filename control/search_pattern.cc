@@ -27,7 +27,7 @@ SearchPattern::SearchPattern(const Params& params, const SensorModel& sensor, co
     : params_(params), spacing_m_((1.0 - params.overlap_fraction) * sensor.fov_m), t0_s_(t0_s) {
   params_.Validate(sensor);
   const Eigen::Vector2d dirs[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
-  const double a = params_.accel_m_s2, vmax = params_.speed_m_s;
+  const double a = params_.accel_m_s2, vmax = Speed(params_, sensor);
   Eigen::Vector2d p = center_W;
   corners_.push_back(p);
   double t = 0.0;

@@ -18,8 +18,9 @@
 // overlap_fraction) W (the part of W a spot is not clipped in):
 //   v t_d + v^2 / (2 a) <= W_u   ->   v <= a (sqrt(t_d^2 + 2 W_u / a) - t_d).
 // With the paper's camera (W = 12.8 mm, 0.8 ms frames, 0.3 ms readout), the
-// default overlap of 0.3 and 2 m/s^2: 0.187 m/s; the default 0.15 m/s
-// leaves a fifth of it for the arm's lag and the link's bending (2 m/s^2
+// default overlap of 0.3 and 2 m/s^2: 0.187 m/s; the default, 80% of the
+// bound (0.150 m/s), leaves a fifth for the arm's lag and the link's bending
+// (a PSD or quad cell, smaller, gets its own bound the same way) (2 m/s^2
 // bends the 6 Hz link by ~1.3 mm, a tenth of W). Motion blur over an
 // exposure of 0.5 ms at that speed is 75 um, half the beam's sigma.
 #pragma once
@@ -43,7 +44,7 @@ class SearchPattern {
  public:
   struct Params {
     double overlap_fraction = 0.3;   // of the field of view, between neighbouring strips
-    double speed_m_s = 0.15;         // cruise speed along a leg (<= SpeedBound)
+    double speed_m_s = 0.0;          // cruise speed along a leg (<= SpeedBound; 0: 80% of it)
     double accel_m_s2 = 2.0;         // at both ends of every leg
     double max_radius_m = 0.03;      // half side of the square searched
     double max_time_s = 10.0;        // the pattern ends after this long at most
@@ -58,7 +59,7 @@ class SearchPattern {
     }
     void Validate() const {
       RequireInRange(overlap_fraction, 0.0, 0.9, "reacquisition.search.overlap_fraction");
-      RequirePositive(speed_m_s, "reacquisition.search.speed_m_s");
+      RequireNonNegative(speed_m_s, "reacquisition.search.speed_m_s");
       RequirePositive(accel_m_s2, "reacquisition.search.accel_m_s2");
       RequirePositive(max_radius_m, "reacquisition.search.max_radius_m");
       RequirePositive(max_time_s, "reacquisition.search.max_time_s");
@@ -70,6 +71,10 @@ class SearchPattern {
   // The largest speed at which a spot crossing the field of view stays on it
   // while the arm stops (see the header comment).
   static double SpeedBound(const Params& params, const SensorModel& sensor);
+  // The speed the pattern runs at: speed_m_s, or 80% of the bound when 0.
+  static double Speed(const Params& params, const SensorModel& sensor) {
+    return params.speed_m_s > 0.0 ? params.speed_m_s : 0.8 * SpeedBound(params, sensor);
+  }
 
   SearchPattern() = default;
   SearchPattern(const Params& params, const SensorModel& sensor, const Eigen::Vector2d& center_W, double t0_s);

@@ -17,7 +17,9 @@ TEST(SearchPattern, SpeedBoundKeepsACrossingSpotInView) {
   const double td = camera.frame_period_s + camera.latency_s;
   EXPECT_NEAR(v * td + v * v / (2 * p.accel_m_s2), (1 - p.overlap_fraction) * camera.fov_m, 1e-12);
   EXPECT_NEAR(v, 0.187, 0.001);
-  EXPECT_LT(p.speed_m_s, v);  // the default is within it
+  EXPECT_NEAR(SearchPattern::Speed(p, camera), 0.8 * v, 1e-12);  // the default: 80% of it
+  p.speed_m_s = 0.9 * v;
+  EXPECT_NO_THROW(p.Validate(camera));
   p.speed_m_s = 0.25;
   EXPECT_THROW(p.Validate(camera), ConfigError);
 }
@@ -52,7 +54,7 @@ TEST(SearchPattern, CoversItsSquareWithOverlappingRows) {
   EXPECT_LT(s.At(2.0 + s.duration_s()).v_W.norm(), 1e-12);
   double top = 0.0;
   for (double t = 2.0; t < 2.0 + s.duration_s(); t += 0.0008) top = std::max(top, s.At(t).v_W.norm());
-  EXPECT_NEAR(top, p.speed_m_s, 1e-9);
+  EXPECT_NEAR(top, SearchPattern::Speed(p, camera), 1e-9);
   EXPECT_TRUE(s.Done(2.0 + s.duration_s()));
 }
 
