@@ -34,7 +34,7 @@
 //
 // Bound for a beam that never returns: safe stop at most
 //   horizon + (distance to the target) / max_tool_speed_m_s
-//   + max_tool_speed_m_s / max_tool_accel_m_s2 + search_wait_s + search.max_time_s
+//   + max_tool_speed_m_s / max_tool_accel_m_s2 + search_wait_s + (the pattern's duration <= search.max_time_s)
 // after the last sighting (and never later than supervisor.lost_timeout_s).
 #pragma once
 

@@ -24,7 +24,8 @@
 //     theta2_interpolation: true    # endpoint mode: read the coarse encoder between its edges
 //                                   # (control::EncoderInterpolator) for Eq. (2) and the theta1 anchor
 //     follower: {...}  joint: {...}  supervisor: {...}   (control::Controller::Params)
-//     reacquisition: {prediction_horizon_s, search_wait_s, predictor: {...}, search: {...}}
+//     reacquisition: {prediction_horizon_s, extrapolation_horizon_s, search_wait_s,
+//                     predictor: {...}, search: {...}}
 //                                   # control/recovery.h: prediction and search while lost
 //   disturbances:
 //     - {type: impulse, time_s: 0.5, impulse_n_s: [0, 0.05], frame: tool}

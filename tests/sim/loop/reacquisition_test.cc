@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "beamguide/control/supervisor.h"
+#include "beamguide/control/search_pattern.h"
+#include "beamguide/sim/loop/announcements.h"
 #include "beamguide/sim/loop/closed_loop.h"
 #include "beamguide/sim/loop/run_metrics.h"
 #include "beamguide/sim/loop/scenario.h"
@@ -141,9 +143,12 @@ TEST(Reacquisition, ABeamThatNeverReturnsEndsInASafeStop) {
   ASSERT_GT(stop, 0.0);
   const auto& j = run.scenario.controller.joint;
   const auto& rq = run.scenario.controller.reacquisition;
-  // loss + travel to the target (<= 0.1 m at cruise, plus the stop) + wait + search
-  const double bound = 0.8 + 0.1 / j.max_tool_speed_m_s + j.max_tool_speed_m_s / j.max_tool_accel_m_s2 +
-                       rq.search_wait_s + rq.search.max_time_s;
+  const double pattern_s =
+      control::SearchPattern(rq.search, SensorModelOf(run.scenario.sensor), Eigen::Vector2d::Zero(), 0.0).duration_s();
+  // the loss at 0.8 s + the rest of the 0.15 m move at cruise and its stop + wait + the pattern
+  const double bound = 0.8 + 0.15 / j.max_tool_speed_m_s + j.max_tool_speed_m_s / j.max_tool_accel_m_s2 +
+                       rq.search_wait_s + pattern_s;
+  Print("stated bound", bound, "s");
   EXPECT_LT(stop, bound);
   EXPECT_GT(run.metrics.search_path_m, 0.3);
   // at rest after it
