@@ -30,6 +30,15 @@ PHASE_COLORS = {
 }
 
 
+
+def finish(fig, ax, folder, name, legend="upper right"):
+    """Legend, grid and layout of a run figure; written into the run folder."""
+    ax.legend(loc=legend)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(Path(folder) / name, dpi=110)
+    plt.close(fig)
+
 def shade_modes(ax, c):
     """A coloured background for every phase in which the beam was not tracked."""
     t, mode = c["time_s"], c["mode"]
@@ -59,11 +68,7 @@ def main(folder):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("tip error (mm)")
     ax.set_title(f"{Path(folder).name}: beam offset on the detector (shaded: beam not tracked)")
-    ax.legend(loc="upper right")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(Path(folder) / "error.png", dpi=110)
-    plt.close(fig)
+    finish(fig, ax, folder, "error.png", legend="upper right")
 
     fig, ax = plt.subplots(figsize=(8, 3.6))
     shade_modes(ax, c)
@@ -72,11 +77,7 @@ def main(folder):
     ax.set_xlabel("time (s)")
     ax.set_ylabel("speed reference (rad/s)")
     ax.set_title(f"{Path(folder).name}: joint speed references")
-    ax.legend(loc="upper right")
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(Path(folder) / "speed_ref.png", dpi=110)
-    plt.close(fig)
+    finish(fig, ax, folder, "speed_ref.png", legend="upper right")
 
     if "ref_x_m" in c and any(m in PHASE_COLORS for m in c["mode"]):
         fig, ax = plt.subplots(figsize=(6, 6))
@@ -88,11 +89,7 @@ def main(folder):
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
         ax.set_title(f"{Path(folder).name}: on the work plane")
-        ax.legend(loc="best")
-        ax.grid(alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(Path(folder) / "path.png", dpi=110)
-        plt.close(fig)
+        finish(fig, ax, folder, "path.png", legend="best")
     return 0
 
 
