@@ -32,6 +32,11 @@ const std::vector<MetricColumn>& MetricColumns() {
       {"reacquired", [](const RunMetrics& m) { return m.reacquired ? 1.0 : 0.0; }},
       {"lost_at_s", [](const RunMetrics& m) { return m.lost_at_s; }},
       {"reacquired_at_s", [](const RunMetrics& m) { return m.reacquired_at_s; }},
+      {"time_without_tracking_s", [](const RunMetrics& m) { return m.time_without_tracking_s; }},
+      {"max_error_untracked_mm", [](const RunMetrics& m) { return m.max_error_untracked_mm; }},
+      {"return_to_tracking_s", [](const RunMetrics& m) { return m.return_to_tracking_s; }},
+      {"search_path_m", [](const RunMetrics& m) { return m.search_path_m; }},
+      {"safe_stop_at_s", [](const RunMetrics& m) { return m.safe_stop_at_s; }},
   };
   return columns;
 }
