@@ -42,7 +42,7 @@ nlohmann::json BenchJson(const std::vector<data::BenchResult>& results, const nl
 void CreateOutputFolder(const std::filesystem::path& out) {
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec) throw InputError(out.string() + ": cannot create folder: " + ec.message());
+  if (ec) throw OutputError(out.string() + ": cannot create folder: " + ec.message());
 }
 
 void WriteBenchFolder(const std::filesystem::path& out, const std::vector<data::BenchResult>& results,

@@ -33,7 +33,7 @@ int RunPaperCommand(const PaperOptions& o) {
   auto runs = sim::PaperRuns(o.scenarios);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
-  if (ec) throw InputError("cannot create " + o.out + ": " + ec.message());
+  if (ec) throw OutputError("cannot create " + o.out + ": " + ec.message());
   const auto t0 = std::chrono::steady_clock::now();
   // one interpreter draws every figure, each run's as soon as it is written
   // (in parallel with the runs still simulating), the paper's at the end

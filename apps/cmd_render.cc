@@ -173,7 +173,7 @@ int RunRender(const RenderOptions& o) {
 
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
-  if (ec || !std::filesystem::is_directory(o.out)) throw InputError("cannot create output folder " + o.out);
+  if (ec || !std::filesystem::is_directory(o.out)) throw OutputError("cannot create output folder " + o.out);
   {
     YAML::Emitter em;
     YAML::Node resolved = SaveParams(sc);

@@ -103,7 +103,7 @@ class FollowerLog {
     }
     theta2_rad_ = args.theta2_deg * 3.14159265358979323846 / 180.0;
     file_ = std::fopen((path_ + ".part").c_str(), "wb");
-    if (!file_) throw InputError("cannot open " + path_ + ".part for writing");
+    if (!file_) throw OutputError("cannot open " + path_ + ".part for writing");
     std::fputs("frame,time_s,offset_valid,offset_x_m,offset_y_m,theta2_rad,encoder2_count,qd1_ref_rad_s,"
                "qd2_ref_rad_s,v_x_m_s,v_y_m_s,near_singular,speed_limited\n", file_);
   }
@@ -136,7 +136,7 @@ class FollowerLog {
   void Finish() {
     const bool ok = std::fclose(file_) == 0;
     file_ = nullptr;
-    if (!ok || std::rename((path_ + ".part").c_str(), path_.c_str()) != 0) throw InputError("cannot finish " + path_);
+    if (!ok || std::rename((path_ + ".part").c_str(), path_.c_str()) != 0) throw OutputError("cannot finish " + path_);
   }
 
  private:
@@ -243,11 +243,11 @@ int RunReplay(const ReplayArgs& args) {
   if (!args.out.empty()) {
     std::error_code ec;
     fs::create_directories(args.out, ec);
-    if (ec) throw InputError(args.out + ": cannot create folder: " + ec.message());
+    if (ec) throw OutputError(args.out + ": cannot create folder: " + ec.message());
     csv_path = (fs::path(args.out) / "detections.csv").string();
     part_path = csv_path + ".part";
     csv = std::fopen(part_path.c_str(), "wb");
-    if (!csv) throw InputError("cannot open " + part_path + " for writing");
+    if (!csv) throw OutputError("cannot open " + part_path + " for writing");
   }
   std::ostream& report = args.out.empty() ? std::cerr : std::cout;
   std::unique_ptr<FollowerLog> follower;
@@ -302,7 +302,7 @@ int RunReplay(const ReplayArgs& args) {
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (csv != stdout) {
     if (std::fclose(csv) != 0 || std::rename(part_path.c_str(), csv_path.c_str()) != 0) {
-      throw InputError("cannot finish " + csv_path);
+      throw OutputError("cannot finish " + csv_path);
     }
   } else {
     std::fflush(stdout);

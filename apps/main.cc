@@ -2,7 +2,8 @@
 //
 // Thin front end: parses the command line, runs one subcommand, and maps
 // errors to exit codes (DESIGN.md section 3): 2 usage or configuration,
-// 3 unreadable or invalid input data, 1 anything internal.
+// 3 unreadable or invalid input data, 4 an output that cannot be written,
+// 1 anything internal.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -54,6 +55,9 @@ int main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << "beamguide: configuration error: " << e.what() << "\n";
     return 2;
+  } catch (const OutputError& e) {
+    std::cerr << "beamguide: output error: " << e.what() << "\n";
+    return 4;
   } catch (const InputError& e) {
     std::cerr << "beamguide: input error: " << e.what() << "\n";
     return 3;

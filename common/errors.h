@@ -26,6 +26,15 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An output (a folder or file the tool writes) cannot be created or written:
+// the folder is not writable, the disk is full, a file stands where a folder
+// should be. The message names it. A kind of InputError for code that only
+// adds context, so that what was already written is still reported.
+class OutputError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // A number for a message: 6 significant digits, more only where they are
 // needed to read back exactly (1e-12, not std::to_string's 0.000000).
 inline std::string FormatValue(double value) {

@@ -182,17 +182,18 @@ TEST(Scenario, PsdAndQuadCellCloseTheLoop) {
 }
 
 
-// An output folder that cannot exist (under a plain file) is exit 3 naming
-// it, before anything is simulated or measured.
+// An output folder that cannot exist (under a plain file) is an output error
+// (exit 4) naming it, before anything is simulated or measured.
 TEST(RunCommand, UnusableOutputFolderFailsFirst) {
   const std::string file = WriteTemp("not_a_folder.txt", "x\n");
   for (const std::string& cmd : {std::string(" run ") + kDir + "/impulse_endpoint.yaml --no-plots --out ",
                                 std::string(" identify ") + kDir + "/tracking_improved_across.yaml --no-plots --out "}) {
     const std::string log = ::testing::TempDir() + "unusable_out.log";
     const int status = std::system((std::string(BEAMGUIDE_CLI) + cmd + file + "/out > " + log + " 2>&1").c_str());
-    EXPECT_EQ(WEXITSTATUS(status), 3) << cmd;
+    EXPECT_EQ(WEXITSTATUS(status), 4) << cmd;
     std::ifstream in(log);
     const std::string text((std::istreambuf_iterator<char>(in)), {});
+    EXPECT_NE(text.find("beamguide: output error: "), std::string::npos) << text;
     EXPECT_NE(text.find("not_a_folder.txt/out"), std::string::npos) << text;
     EXPECT_EQ(text.find("stepped sines"), std::string::npos) << text;  // nothing was measured
   }
