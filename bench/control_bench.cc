@@ -3,6 +3,7 @@
 // was 0.8 ms on an LSI-11.
 #include <benchmark/benchmark.h>
 
+#include "beamguide/control/controller.h"
 #include "beamguide/control/endpoint_follower.h"
 #include "beamguide/control/joint_feedback.h"
 
@@ -45,5 +46,32 @@ void BM_JointFeedbackMoveTo(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_JointFeedbackMoveTo);
+
+// The whole endpoint controller's tick while it tracks: theta2 read between
+// the coarse encoder's edges, theta1 anchored at the sighting, supervisor,
+// recovery planner, follower, dither.
+void BM_ControllerStepTracking(benchmark::State& state) {
+  using beamguide::control::Controller;
+  Controller::Params p;
+  p.follower.ki_y_per_s2 = 100.0;
+  p.follower.feedforward_gain = 1.0;
+  p.follower.dither2_rad_s = 0.3;
+  Controller controller(p, beamguide::control::NominalModel{});
+  controller.Start(0, 128, {0.3, 0.75});
+  Controller::Input in;
+  in.detection_valid = in.detection_fresh = true;
+  in.beam_W_m = {0.3, 0.75};
+  in.target_W_m = {0.3, 0.75};
+  std::int64_t k = 0;
+  for (auto _ : state) {
+    in.time_s = 0.0008 * static_cast<double>(k);
+    in.offset_T_m = {1e-4 * static_cast<double>(k & 7), -1e-4 * static_cast<double>(k & 3)};
+    in.encoder2_count = 120 + (k & 15);
+    const auto out = controller.Step(in);
+    benchmark::DoNotOptimize(out.qd_motion_rad_s);
+    ++k;
+  }
+}
+BENCHMARK(BM_ControllerStepTracking);
 
 }  // namespace

@@ -11,10 +11,16 @@ void BeamPredictor::Observe(double t_s, const Eigen::Vector2d& p_W, bool after_g
   if (after_gap) sightings_.clear();
   sightings_.push_back({t_s, p_W});
   while (sightings_.size() > 2 && t_s - sightings_.front().t_s > params_.fit_window_s) sightings_.pop_front();
-  Refit();
+  stale_ = true;
 }
 
-void BeamPredictor::Refit() {
+const BeamPredictor::Fit& BeamPredictor::fit() const {
+  if (stale_) Refit();
+  return fit_;
+}
+
+void BeamPredictor::Refit() const {
+  stale_ = false;
   const Sighting& last = sightings_.back();
   fit_ = Fit{};
   fit_.valid = true;
@@ -49,18 +55,19 @@ void BeamPredictor::Refit() {
 }
 
 BeamState BeamPredictor::Predict(double t_s) const {
+  const Fit& f = fit();
   BeamState b;
-  b.p_W = fit_.p0_W;
-  if (!fit_.valid || fit_.speed_m_s == 0.0) return b;
-  const double tau = std::max(0.0, t_s - fit_.t_s);
+  b.p_W = f.p0_W;
+  if (!f.valid || f.speed_m_s == 0.0) return b;
+  const double tau = std::max(0.0, t_s - f.t_s);
   // speed: falls with a negative tangential acceleration until the beam stops
-  const double a = std::min(0.0, fit_.tangential_accel_m_s2);
-  const double t_stop = a < 0.0 ? -fit_.speed_m_s / a : std::numeric_limits<double>::infinity();
+  const double a = std::min(0.0, f.tangential_accel_m_s2);
+  const double t_stop = a < 0.0 ? -f.speed_m_s / a : std::numeric_limits<double>::infinity();
   const double tm = std::min(tau, t_stop);
-  const double d = fit_.speed_m_s * tm + 0.5 * a * tm * tm;
-  const double speed = tau < t_stop ? fit_.speed_m_s + a * tau : 0.0;
-  const double k = fit_.curvature_per_m;
-  const double psi0 = fit_.heading_rad, psi = psi0 + k * d;
+  const double d = f.speed_m_s * tm + 0.5 * a * tm * tm;
+  const double speed = tau < t_stop ? f.speed_m_s + a * tau : 0.0;
+  const double k = f.curvature_per_m;
+  const double psi0 = f.heading_rad, psi = psi0 + k * d;
   if (std::fabs(k * d) < 1e-9) {
     b.p_W += d * Eigen::Vector2d(std::cos(psi0), std::sin(psi0));
   } else {

@@ -63,13 +63,15 @@ class BeamPredictor {
   void Observe(double t_s, const Eigen::Vector2d& p_W, bool after_gap = false);
   // The beam at time t, extrapolated from the last sightings (valid() first).
   BeamState Predict(double t_s) const;
-  bool valid() const { return fit_.valid; }
-  const Fit& fit() const { return fit_; }
-  double last_sighting_s() const { return fit_.t_s; }
-  const Eigen::Vector2d& last_sighting_W() const { return fit_.p0_W; }
+  bool valid() const { return !sightings_.empty(); }
+  const Fit& fit() const;
+  double last_sighting_s() const { return sightings_.empty() ? 0.0 : sightings_.back().t_s; }
+  const Eigen::Vector2d& last_sighting_W() const { return sightings_.empty() ? fit_.p0_W : sightings_.back().p_W; }
 
  private:
-  void Refit();
+  // The fit is made when it is read, not at every sighting: while tracking
+  // the controller sights the beam every tick and never reads it.
+  void Refit() const;
 
   Params params_;
   struct Sighting {
@@ -77,7 +79,8 @@ class BeamPredictor {
     Eigen::Vector2d p_W;
   };
   std::deque<Sighting> sightings_;
-  Fit fit_;
+  mutable Fit fit_;
+  mutable bool stale_ = false;  // sightings came since fit_ was made
 };
 
 }  // namespace beamguide::control
