@@ -44,9 +44,9 @@ void InstallForces(const Scenario& s, ArmPlant& plant) {
 
 // Impulses and payload changes in time order, each applied in the physics
 // step that contains it.
-class ImpulseSchedule {
+class DisturbanceEvents {
  public:
-  explicit ImpulseSchedule(const std::vector<Disturbance>& all) {
+  explicit DisturbanceEvents(const std::vector<Disturbance>& all) {
     for (const auto& d : all) {
       if (!d.is_force()) events_.push_back(&d);
     }
@@ -90,7 +90,7 @@ class ClosedLoop {
         sensor_(MakeSensorChain(s.sensor, s.detector, Rng(s.seed).Split("sensor"))),
         detector_geometry_(sensor_->geometry()),
         controller_(s.controller, s.NominalModel(), SensorModelOf(s.sensor)),
-        impulses_(s.disturbances) {
+        events_(s.disturbances) {
     InstallForces(s, plant_);
     manipulator_.Reset(program_.start_W());
     const ArmState initial = plant_.State();
@@ -195,7 +195,7 @@ class ClosedLoop {
     double physics_s = 0.0;
     for (int k = 0; k < steps_per_tick_; ++k) {
       const double t_step = t + k * h;
-      impulses_.ApplyBefore(t_step + h, plant_);
+      events_.ApplyBefore(t_step + h, plant_);
       const guidance::BeamRay ray = manipulator_.Step(h, program_.Sample(t_step));
       const auto p0 = Clock::now();
       plant_.Step();
@@ -261,7 +261,7 @@ class ClosedLoop {
   std::unique_ptr<SensorChain> sensor_;
   DetectorGeometry detector_geometry_;
   control::Controller controller_;
-  ImpulseSchedule impulses_;
+  DisturbanceEvents events_;
   std::int64_t last_frame_ = -1;
   bool recording_ = false;
   control::SupervisorMode mode_ = control::SupervisorMode::kTracking;  // the last decided mode, for the recorder
