@@ -1,6 +1,13 @@
 // `beamguide campaign CAMPAIGN.yaml --out DIR`: many runs of a scenario over a
 // grid, random samples and seeds (sim/campaign), on worker threads of this
 // process or as a Slurm job array, and their tables, report and figures.
+// `beamguide campaign gather DIR` collects a campaign folder again (after a
+// Slurm job submitted with --no-wait, or an interrupted run), finding the
+// campaign file through the folder's runs.json.
+//
+// Exit status: 0 when every run is ok; kRunsFailed when the campaign ran and
+// wrote its outputs but some runs failed or left no results (campaign.csv
+// says which), so that scripts and Slurm see it; 2-4 as every command.
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -9,8 +16,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +41,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace cg = sim::campaign;
 
+constexpr int kRunsFailed = 5;
+
 struct CampaignOptions {
   std::string campaign;
   std::string out;
@@ -41,6 +52,7 @@ struct CampaignOptions {
   int task = -1;
   int of = 0;
   bool collect = false;
+  std::string gather;  // `campaign gather DIR`
   bool no_submit = false;
   bool no_wait = false;
   double poll_s = 5.0;
@@ -97,9 +109,9 @@ int Finish(const cg::Campaign& c, const std::vector<cg::RunRecord>& records, con
   }
   std::printf("campaign %s: %zu runs, %zu ok, %zu failed, %zu missing\n", c.spec.name.c_str(), records.size(), ok,
               failed, missing);
-  if (missing > 0) std::printf("  missing runs: rerun with --resume (or collect again after the array tasks end)\n");
+  if (missing > 0) std::printf("  missing runs: rerun with --resume (or gather again after the array tasks end)\n");
   std::printf("campaign folder: %s (campaign.csv, summary.json, report.md)\n", o.out.c_str());
-  return 0;
+  return failed + missing > 0 ? kRunsFailed : 0;
 }
 
 // the script and the run list; returns the script's path
@@ -134,9 +146,13 @@ std::vector<std::pair<int, std::string>> FailedTasks(const cg::Campaign& c, cons
       why = it == states->end() ? "not in sacct" : it->second == "COMPLETED" ? "" : it->second;
     } else {
       const auto [first, last] = cg::ChunkRange(c.runs.size(), tasks, k);
-      std::size_t missing = 0;
-      for (std::size_t i = first; i < last && i < records.size(); ++i) missing += records[i].status == "missing";
-      if (missing) why = std::to_string(missing) + " runs left no results";
+      std::size_t missing = 0, failed_runs = 0;
+      for (std::size_t i = first; i < last && i < records.size(); ++i) {
+        missing += records[i].status == "missing";
+        failed_runs += records[i].status == "failed";
+      }
+      if (failed_runs) why = std::to_string(failed_runs) + " runs failed";
+      if (missing) why += std::string(why.empty() ? "" : ", ") + std::to_string(missing) + " runs left no results";
     }
     if (!why.empty()) failed.emplace_back(k, why);
   }
@@ -146,7 +162,7 @@ std::vector<std::pair<int, std::string>> FailedTasks(const cg::Campaign& c, cons
 // submit, follow the job until it leaves the queue, then collect
 int RunOnSlurm(const cg::Campaign& c, const CampaignOptions& o) {
   const std::string script = WriteSlurmJob(c, o);
-  const std::string collect = "beamguide campaign " + o.campaign + " --out " + Absolute(o.out) + " --collect";
+  const std::string collect = "beamguide campaign gather " + Absolute(o.out);
   if (o.no_submit) {
     std::printf("  submit:  sbatch %s\n  collect: %s\n", script.c_str(), collect.c_str());
     return 0;
@@ -167,10 +183,47 @@ int RunOnSlurm(const cg::Campaign& c, const CampaignOptions& o) {
   }
   std::printf("job %s: %zu of %d array tasks failed\n", job_id.c_str(), failed.size(),
               cg::TaskCount(c.runs.size(), o.slurm));
-  return status;
+  return failed.empty() ? status : kRunsFailed;
+}
+
+// The campaign file a campaign folder was made from, by its runs.json.
+std::string CampaignFileOf(const std::string& dir) {
+  const std::string list = dir + "/runs.json";
+  if (!fs::is_directory(dir)) throw InputError("campaign gather: '" + dir + "' is not a folder");
+  if (!fs::exists(list)) {
+    throw InputError("campaign gather: " + list + " is missing: '" + dir + "' is not a campaign folder "
+                     "(or the campaign stopped before its first run)");
+  }
+  std::ifstream in(list);
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (!in || j.is_discarded()) throw InputError("campaign gather: " + list + ": cannot be read as JSON");
+  if (!j.is_object() || !j.contains("campaign") || !j["campaign"].is_string()) {
+    throw InputError("campaign gather: " + list + ": no \"campaign\" (the campaign file's path)");
+  }
+  const std::string file = j["campaign"].get<std::string>();
+  if (!fs::exists(file)) {
+    throw InputError("campaign gather: " + list + " names the campaign file " + file + ", which no longer exists");
+  }
+  // the runs must be those the file gives today, else the folder is not its campaign's
+  const cg::Campaign now = cg::LoadCampaign(file);
+  if (cg::RunListJson(now)["runs"] != j["runs"]) {
+    throw InputError("campaign gather: " + file + " has changed since the campaign in '" + dir +
+                     "' ran (its runs differ from runs.json); rerun it with --resume");
+  }
+  return file;
 }
 
 int Run(CampaignOptions o) {
+  if (!o.gather.empty()) {
+    o.out = o.gather;
+    o.campaign = CampaignFileOf(o.gather);
+    o.collect = true;
+  }
+  if (o.campaign.empty()) throw ConfigError("campaign: give a CAMPAIGN.yaml (or `campaign gather DIR`)");
+  if (!fs::is_regular_file(o.campaign)) throw InputError("campaign: " + o.campaign + ": no such file");
+  if (o.out.empty()) throw ConfigError("campaign: --out DIR is required");
   if (o.backend != "local" && o.backend != "slurm") {
     throw ConfigError("campaign: --backend must be local or slurm (got '" + o.backend + "')");
   }
@@ -190,6 +243,8 @@ int Run(CampaignOptions o) {
 
   if (o.collect) return Finish(c, cg::ReadRecords(c, o.out), o);
   if (o.backend == "slurm" && o.task < 0) return RunOnSlurm(c, o);
+  // the run list first, so that an interrupted campaign can be gathered
+  if (o.task < 0) WriteFileAtomic(o.out + "/runs.json", cg::RunListJson(c).dump(2) + "\n");
 
   cg::RunnerOptions r;
   r.jobs = jobs;
@@ -203,7 +258,7 @@ int Run(CampaignOptions o) {
     std::size_t failed = 0;
     for (const auto& rec : records) failed += rec.status != "ok";
     std::printf("task %d of %d: runs %zu-%zu, %zu failed\n", o.task, o.of, first, last, failed);
-    return 0;
+    return failed > 0 ? kRunsFailed : 0;
   }
   return Finish(c, cg::RunCampaign(c, o.out, r), o);
 }
@@ -212,17 +267,22 @@ const CommandRegistrar kCampaign(
     "campaign", "Run a scenario over a grid, random samples and seeds: tables, summary, report, figures",
     [](CLI::App& app) {
       auto o = std::make_shared<CampaignOptions>();
-      app.add_option("campaign", o->campaign, "Campaign YAML file (docs/campaigns.md)")->required()->check(CLI::ExistingFile);
-      app.add_option("--out", o->out, "Campaign folder to write")->required();
+      // not ->required(): `campaign gather DIR` gives neither
+      app.add_option("campaign", o->campaign, "Campaign YAML file (docs/campaigns.md)");
+      app.add_option("--out", o->out, "Campaign folder to write (required)");
+      CLI::App* gather = app.add_subcommand(
+          "gather", "Merge a campaign folder's run folders into its tables, report and figures again");
+      gather->add_option("dir", o->gather, "The campaign folder (its runs.json names the campaign file)")->required();
+      gather->fallthrough();  // --no-plots, --quiet after DIR
       app.add_option("--backend", o->backend, "local (worker threads here) or slurm (submit an sbatch job array, wait, collect)")
           ->capture_default_str();
       app.add_option("--jobs", o->jobs, "Worker threads (0: one per core)")->capture_default_str();
       app.add_flag("--resume", o->resume, "Skip runs complete with the same resolved config; rerun failed and missing ones");
       app.add_option("--task", o->task, "Run only chunk K (0-based) of --of N (what each Slurm array task runs)");
       app.add_option("--of", o->of, "The number of chunks of --task");
-      app.add_flag("--collect", o->collect, "Gather: merge the run folders in --out into the tables, report and figures");
+      app.add_flag("--collect", o->collect, "Merge the run folders in --out into the tables, report and figures (as gather)");
       app.add_flag("--no-submit", o->no_submit, "slurm: write the script only (submit it with sbatch yourself)");
-      app.add_flag("--no-wait", o->no_wait, "slurm: submit, print the job id and return (then --collect)");
+      app.add_flag("--no-wait", o->no_wait, "slurm: submit, print the job id and return (then gather)");
       app.add_option("--slurm-poll", o->poll_s, "slurm: seconds between squeue polls")->capture_default_str();
       app.add_flag("--no-plots", o->no_plots, "Do not draw the figures");
       app.add_flag("--quiet", o->quiet, "No progress on stderr");

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Figures of `beamguide campaign`: a heatmap per metric over the first two grid
-axes (one panel per variant, and their difference where there are two; a line
-per variant over a single grid axis; with more grid axes a cell is the worst,
-i.e. largest, value over the others, an envelope's corners), and
+"""Figures of `beamguide campaign`: a heatmap per metric over each pair of grid
+axes that runs.json lists under "heatmaps" (the campaign's `heatmaps:`, by
+default the first two axes; one panel per variant, and their difference where
+there are two; a cell reduces the other axes, seeds and samples by the
+heatmap's over_others: worst, i.e. largest, the envelope's corners, mean or
+best), a line per variant over a single grid axis, and
 CDFs of every metric over random samples and seeds (with the paired variant
 difference where there are two).
 
@@ -12,6 +14,7 @@ import csv
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -58,11 +61,30 @@ def worst(values):
     return max(v) if v else math.nan
 
 
+def best(values):
+    v = finite(values)
+    return min(v) if v else math.nan
+
+
+REDUCE = {"worst": worst, "mean": mean, "best": best}
+
+
+def heatmap_file(m, spec, first):
+    """The first heatmap keeps the plain name; others name their axes."""
+    if first:
+        return f"heatmap_{m}.png"
+    return f"heatmap_{m}__{spec['y'].replace('.', '-')}__{spec['x'].replace('.', '-')}.png"
+
+
 def heatmaps(out, runs, rows, metrics):
-    ky, kx = runs["grid_keys"][0], runs["grid_keys"][1]
-    others = runs["grid_keys"][2:]
-    # with more than two grid axes the cell is the worst case over the others
-    reduce = worst if others else mean
+    for i, spec in enumerate(runs["heatmaps"]):
+        heatmap(out, runs, rows, metrics, spec, heatmap_file_first=(i == 0))
+
+
+def heatmap(out, runs, rows, metrics, spec, heatmap_file_first):
+    ky, kx = spec["y"], spec["x"]
+    others = [k for k in runs["grid_keys"] if k not in (kx, ky)]
+    reduce = REDUCE[spec["over_others"]]
     def axis(key):
         seen = []
         for r in runs["runs"]:
@@ -119,11 +141,14 @@ def heatmaps(out, runs, rows, metrics):
             ax.set_title(title)
             fig.colorbar(im, ax=ax, shrink=0.85)
         scale = ", log colour scale" if log_scale else ""
-        how = (f"worst over {' x '.join(k.split('.')[-1] for k in others)}, seeds and samples; '+k nan': runs without a value"
-               if others else "mean over seeds and samples")
-        fig.suptitle(f"{m} ({how}; '-': no finite value{scale})", fontsize=9 if others else None)
+        how = (f"{spec['over_others']} over {' x '.join(k.split('.')[-1] for k in others)}, seeds and samples; "
+               "'+k nan': runs without a value"
+               if others else f"{spec['over_others']} over seeds and samples")
+        # wrapped to the figure's width: one panel holds about 60 characters a line
+        title = textwrap.fill(f"{m} ({how}; '-': no finite value{scale})", width=60 * len(panels))
+        fig.suptitle(title, fontsize=9 if others else None)
         fig.tight_layout()
-        fig.savefig(out / f"heatmap_{m}.png", dpi=100)
+        fig.savefig(out / heatmap_file(m, spec, heatmap_file_first), dpi=100)
         plt.close(fig)
 
 
@@ -200,7 +225,7 @@ def main(out):
     if not rows:
         print("plot_campaign.py: no ok runs, no figures", file=sys.stderr)
         return
-    if len(runs["grid_keys"]) >= 2:
+    if runs.get("heatmaps"):
         heatmaps(out, runs, rows, metrics)
     elif len(runs["grid_keys"]) == 1:
         lines(out, runs, rows, metrics)

@@ -52,6 +52,15 @@ void SampleKeySpec::Validate() const {
   }
 }
 
+void HeatmapSpec::Validate() const {
+  if (x.empty()) throw ConfigError("x: missing (a grid key)");
+  if (y.empty()) throw ConfigError("y: missing (a grid key)");
+  if (x == y) throw ConfigError("y: " + y + " is x as well; a heatmap needs two different grid keys");
+  if (over_others != "worst" && over_others != "mean" && over_others != "best") {
+    throw ConfigError("over_others: unknown '" + over_others + "' (worst, mean, best)");
+  }
+}
+
 void SamplesSpec::Validate() const {
   if (count < 0) throw ConfigError("samples.count: must be >= 0 (got " + std::to_string(count) + ")");
   if (count > 0 && keys.empty()) throw ConfigError("samples.keys: empty, give at least one key to sample");
@@ -80,6 +89,16 @@ void CampaignSpec::Validate() const {
     }
   }
   samples.Validate();
+  std::set<std::string> grid_keys;
+  for (const GridAxisSpec& a : grid) grid_keys.insert(a.key);
+  for (std::size_t i = 0; i < heatmaps.size(); ++i) {
+    for (const std::string* k : {&heatmaps[i].x, &heatmaps[i].y}) {
+      if (!grid_keys.count(*k)) {
+        throw ConfigError("heatmaps[" + std::to_string(i) + "]." + (k == &heatmaps[i].x ? "x" : "y") + ": " + *k +
+                          " is not a grid key (a heatmap spans two grid axes)");
+      }
+    }
+  }
 }
 
 CampaignSpec LoadCampaignSpec(const std::string& path) {

@@ -9,6 +9,8 @@
 //     - {name: joint, scenario: impulse_joint.yaml}
 //   grid:                             # full factorial, the first axis slowest
 //     - {key: arm.link2.first_mode_hz, values: [4, 6, 8]}
+//   heatmaps:                         # optional; default: y = grid[0], x = grid[1]
+//     - {x: arm.initial_q2_deg, y: arm.link2.first_mode_hz, over_others: worst}
 //   samples:                          # random points, each crossed with every grid point
 //     count: 20
 //     seed: 7
@@ -79,6 +81,23 @@ struct SampleKeySpec {
   void Validate() const;
 };
 
+// One heatmap figure per metric over two grid axes; a cell reduces the runs
+// of the other axes, seeds and samples by `over_others`: worst (the largest
+// value: an envelope's corners), mean, or best (the smallest).
+struct HeatmapSpec {
+  std::string x;
+  std::string y;
+  std::string over_others = "worst";
+
+  template <class V>
+  void VisitFields(V& v) {
+    v("x", x);
+    v("y", y);
+    v("over_others", over_others);
+  }
+  void Validate() const;
+};
+
 struct SamplesSpec {
   int count = 0;
   std::uint64_t seed = 1;
@@ -102,6 +121,7 @@ struct CampaignSpec {
   std::vector<VariantSpec> variants;
   std::vector<GridAxisSpec> grid;
   SamplesSpec samples;
+  std::vector<HeatmapSpec> heatmaps;
 
   template <class V>
   void VisitFields(V& v) {
@@ -113,6 +133,7 @@ struct CampaignSpec {
     v.List("variants", variants);
     v.List("grid", grid);
     v.Child("samples", samples);
+    v.List("heatmaps", heatmaps);
   }
   // Throws ConfigError naming the key.
   void Validate() const;

@@ -89,6 +89,7 @@ std::uint64_t RunSeed(std::uint64_t campaign_seed, int point, int seed_index) {
 Campaign ExpandCampaign(const CampaignSpec& spec, const std::string& source) {
   Campaign c;
   c.source = source;
+  c.absolute_source = fs::absolute(source).lexically_normal().string();
   c.spec = spec;
   for (const GridAxisSpec& a : spec.grid) c.grid_keys.push_back(a.key);
   for (const SampleKeySpec& k : spec.samples.keys) c.sample_keys.push_back(k.key);
@@ -188,9 +189,19 @@ nlohmann::json RunListJson(const Campaign& c) {
   }
   nlohmann::json variants = nlohmann::json::array();
   for (const VariantSpec& v : c.spec.variants) variants.push_back(v.name);
-  return {{"campaign", c.source}, {"name", c.spec.name},     {"seed", c.spec.seed},
+  // the heatmaps to draw: as given, else the first two grid axes (the worst
+  // over any other axes, an envelope's corners; else the mean over seeds)
+  nlohmann::json heatmaps = nlohmann::json::array();
+  for (const HeatmapSpec& h : c.spec.heatmaps) {
+    heatmaps.push_back({{"x", h.x}, {"y", h.y}, {"over_others", h.over_others}});
+  }
+  if (c.spec.heatmaps.empty() && c.grid_keys.size() >= 2) {
+    heatmaps.push_back({{"x", c.grid_keys[1]}, {"y", c.grid_keys[0]}, {"over_others", c.grid_keys.size() > 2 ? "worst" : "mean"}});
+  }
+  // absolute, so that `campaign gather DIR` finds the file from any folder
+  return {{"campaign", c.absolute_source}, {"name", c.spec.name},     {"seed", c.spec.seed},
           {"grid_keys", c.grid_keys}, {"sample_keys", c.sample_keys}, {"variants", variants},
-          {"points", c.points},   {"seeds_per_point", c.spec.seeds_per_point}, {"runs", runs}};
+          {"points", c.points},   {"seeds_per_point", c.spec.seeds_per_point}, {"heatmaps", heatmaps}, {"runs", runs}};
 }
 
 }  // namespace beamguide::sim::campaign

@@ -32,7 +32,8 @@ struct RunSpec {
 };
 
 struct Campaign {
-  std::string source;  // the campaign file
+  std::string source;           // the campaign file, as given (messages name it so)
+  std::string absolute_source;  // the same, absolute when the campaign was loaded
   CampaignSpec spec;
   std::vector<std::string> grid_keys;
   std::vector<std::string> sample_keys;

@@ -70,6 +70,22 @@ TEST(CampaignSpec, BadDistributionNamesFileAndKey) {
   EXPECT_NE(n.find("sigma"), std::string::npos) << n;
 }
 
+TEST(CampaignSpec, HeatmapOverKeysThatAreNotGridAxesNamesFileAndKey) {
+  const std::string dir = FreshDir("bad_heatmap");
+  const std::string grid = "grid:\n  - {key: arm.initial_q2_deg, values: [60, 90]}\n"
+                           "  - {key: arm.link2.first_mode_hz, values: [5, 6]}\n";
+  const std::string e = ErrorOf(dir, grid + "heatmaps: [{x: arm.link2.first_mode_hz, y: duration_s}]\n");
+  EXPECT_NE(e.find(dir + "/c.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("heatmaps[0].y: duration_s is not a grid key"), std::string::npos) << e;
+  const std::string same = ErrorOf(dir, grid + "heatmaps: [{x: arm.initial_q2_deg, y: arm.initial_q2_deg}]\n");
+  EXPECT_NE(same.find("heatmaps[0]"), std::string::npos) << same;
+  EXPECT_NE(same.find("two different grid keys"), std::string::npos) << same;
+  const std::string how = ErrorOf(dir, grid + "heatmaps: [{x: arm.initial_q2_deg, y: arm.link2.first_mode_hz, "
+                                              "over_others: median}]\n");
+  EXPECT_NE(how.find("heatmaps[0]"), std::string::npos) << how;
+  EXPECT_NE(how.find("unknown 'median'"), std::string::npos) << how;
+}
+
 TEST(CampaignSpec, BadVariantOverrideAndSeedKey) {
   const std::string dir = FreshDir("bad_variant");
   const std::string path = testing::WriteText(

@@ -47,6 +47,36 @@ TEST(CampaignRunList, GridTimesVariantsTimesSeeds) {
   }
 }
 
+// runs.json names the campaign file by its absolute path (`campaign gather
+// DIR` finds it from any folder) and the heatmaps the plotting script draws.
+TEST(CampaignRunList, RunListNamesTheFileAndTheHeatmaps) {
+  const std::string dir = FreshDir("run_list_json");
+  const std::string cwd = std::filesystem::current_path().string();
+  std::filesystem::current_path(dir);
+  const Campaign two = LoadCampaign(TinyCampaign(".", kGrid));
+  std::filesystem::current_path(cwd);
+  const nlohmann::json j = RunListJson(two);
+  EXPECT_EQ(j["campaign"], std::filesystem::absolute(dir + "/c.yaml").lexically_normal().string());
+  // two axes: the first two, the mean over seeds
+  ASSERT_EQ(j["heatmaps"].size(), 1u);
+  EXPECT_EQ(j["heatmaps"][0]["y"], "arm.link2.first_mode_hz");
+  EXPECT_EQ(j["heatmaps"][0]["x"], "arm.initial_q2_deg");
+  EXPECT_EQ(j["heatmaps"][0]["over_others"], "mean");
+  // a third axis: the worst over it; heatmaps given: exactly those
+  const std::string third = std::string(kGrid) + "  - {key: arm.link2.damping_ratio, values: [0.01, 0.05]}\n";
+  EXPECT_EQ(RunListJson(LoadCampaign(TinyCampaign(dir, third)))["heatmaps"][0]["over_others"], "worst");
+  const nlohmann::json given = RunListJson(LoadCampaign(TinyCampaign(
+      dir, third + "heatmaps:\n  - {x: arm.link2.damping_ratio, y: arm.initial_q2_deg, over_others: best}\n"
+                   "  - {x: arm.initial_q2_deg, y: arm.link2.first_mode_hz}\n")));
+  ASSERT_EQ(given["heatmaps"].size(), 2u);
+  EXPECT_EQ(given["heatmaps"][0]["x"], "arm.link2.damping_ratio");
+  EXPECT_EQ(given["heatmaps"][0]["over_others"], "best");
+  EXPECT_EQ(given["heatmaps"][1]["over_others"], "worst");
+  // a single axis draws lines, no heatmap
+  const std::string one = "grid:\n  - {key: arm.initial_q2_deg, values: [60, 120]}\n";
+  EXPECT_TRUE(RunListJson(LoadCampaign(TinyCampaign(dir, one)))["heatmaps"].empty());
+}
+
 TEST(CampaignRunList, SeedsPairVariantsAndDifferOverPointsAndSeeds) {
   const std::string dir = FreshDir("seeds");
   const Campaign c = LoadCampaign(TinyCampaign(dir, kGrid));

@@ -73,6 +73,11 @@ TEST(CampaignSlurm, ScriptNamesTheArrayTheChunksAndThePaths) {
   EXPECT_NE(plain.find("#SBATCH --array=0-1\n"), std::string::npos) << plain;
 }
 
+// `campaign`'s exit code when it ran and some runs failed
+constexpr int kRunsFailed = 5;
+
+int ExitCode(int wait_status) { return WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1; }
+
 int Cli(const std::string& args, const std::string& log) {
   return std::system((std::string(BEAMGUIDE_CLI) + " campaign " + args + " > " + log + " 2>&1").c_str());
 }
@@ -89,9 +94,11 @@ TEST(CampaignSlurm, ArrayTasksOneByOneThenCollectGiveTheLocalTable) {
                                         "c.yaml", "joint.yaml");
   const std::string log = dir + "/log.txt";
   // the local run from the campaign's folder, by a relative path; the tasks get the absolute one
-  ASSERT_EQ(std::system(("cd " + dir + " && " + BEAMGUIDE_CLI + " campaign c.yaml --out local --jobs 2 --no-plots --quiet > " +
-                         log + " 2>&1").c_str()),
-            0)
+  // a campaign with failed runs writes all its outputs and exits 5
+  ASSERT_EQ(ExitCode(std::system(("cd " + dir + " && " + BEAMGUIDE_CLI +
+                                  " campaign c.yaml --out local --jobs 2 --no-plots --quiet > " + log + " 2>&1")
+                                     .c_str())),
+            kRunsFailed)
       << ReadText(log);
   ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --backend slurm --no-submit --slurm-runs-per-task 3 --no-plots", log), 0)
       << ReadText(log);
@@ -101,13 +108,15 @@ TEST(CampaignSlurm, ArrayTasksOneByOneThenCollectGiveTheLocalTable) {
   EXPECT_NE(ReadText(dir + "/slurm/runs.json").find("\"joint-p003-s00\""), std::string::npos);
   // each array task as Slurm would start it: the script itself, with its task id, in any order
   ASSERT_EQ(std::system(("bash -n " + dir + "/slurm/campaign.sbatch").c_str()), 0) << script;
+  // every chunk of 3 holds a failing run (every other point): every task exits 5, which Slurm records
   for (int k = 2; k >= 0; --k) {
-    ASSERT_EQ(std::system(("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + dir + "/slurm/campaign.sbatch > " +
-                           log + " 2>&1").c_str()),
-              0)
+    ASSERT_EQ(ExitCode(std::system(("SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " bash " + dir +
+                                    "/slurm/campaign.sbatch > " + log + " 2>&1")
+                                       .c_str())),
+              kRunsFailed)
         << ReadText(log);
   }
-  ASSERT_EQ(Cli(file + " --out " + dir + "/slurm --collect --no-plots", log), 0) << ReadText(log);
+  ASSERT_EQ(ExitCode(Cli(file + " --out " + dir + "/slurm --collect --no-plots", log)), kRunsFailed) << ReadText(log);
   const std::string local = ReadText(dir + "/local/campaign.csv");
   ASSERT_NE(local.find(",failed,2,"), std::string::npos) << local;
   EXPECT_NE(local.find(dir + "/joint.yaml"), std::string::npos) << local;
@@ -115,9 +124,30 @@ TEST(CampaignSlurm, ArrayTasksOneByOneThenCollectGiveTheLocalTable) {
   EXPECT_EQ(ReadText(dir + "/slurm/summary.json").size() > 100, true);
   // a task that never ran leaves its runs missing, named by --collect
   const std::string partial = dir + "/partial";
-  ASSERT_EQ(Cli(file + " --out " + partial + " --task 0 --of 3 --quiet", log), 0) << ReadText(log);
-  ASSERT_EQ(Cli(file + " --out " + partial + " --collect --no-plots", log), 0) << ReadText(log);
+  ASSERT_EQ(ExitCode(Cli(file + " --out " + partial + " --task 0 --of 3 --quiet", log)), kRunsFailed) << ReadText(log);
+  ASSERT_EQ(ExitCode(Cli(file + " --out " + partial + " --collect --no-plots", log)), kRunsFailed) << ReadText(log);
   EXPECT_NE(ReadText(log).find("1 ok, 1 failed, 6 missing"), std::string::npos) << ReadText(log);
+}
+
+// `campaign gather DIR` from any folder: the campaign file through runs.json, the same tables as --collect
+TEST(CampaignSlurm, GatherFindsTheCampaignFileAndRefusesAFolderItDidNotMake) {
+  const std::string dir = FreshDir("gather");
+  const std::string file = TinyCampaign(dir, "grid:\n  - {key: arm.initial_q2_deg, values: [60, 120]}\n");
+  const std::string log = dir + "/log.txt";
+  ASSERT_EQ(Cli(file + " --out " + dir + "/out --jobs 2 --no-plots --quiet", log), 0) << ReadText(log);
+  const std::string before = ReadText(dir + "/out/campaign.csv");
+  std::filesystem::remove(dir + "/out/campaign.csv");
+  const std::string gather = "cd / && " + std::string(BEAMGUIDE_CLI) + " campaign gather " + dir + "/out";
+  ASSERT_EQ(std::system((gather + " --no-plots > " + log + " 2>&1").c_str()), 0) << ReadText(log);
+  EXPECT_NE(ReadText(log).find("4 runs, 4 ok, 0 failed, 0 missing"), std::string::npos) << ReadText(log);
+  EXPECT_EQ(ReadText(dir + "/out/campaign.csv"), before);
+  // not a campaign folder; a campaign file edited since: exit 3, one line naming the file
+  const int not_campaign = Cli("gather " + dir + " --no-plots", log);
+  EXPECT_EQ(ExitCode(not_campaign), 3) << ReadText(log);
+  EXPECT_NE(ReadText(log).find(dir + "/runs.json is missing"), std::string::npos) << ReadText(log);
+  TinyCampaign(dir, "grid:\n  - {key: arm.initial_q2_deg, values: [60, 90]}\n");
+  EXPECT_EQ(ExitCode(std::system((gather + " > " + log + " 2>&1").c_str())), 3) << ReadText(log);
+  EXPECT_NE(ReadText(log).find(file + " has changed since the campaign"), std::string::npos) << ReadText(log);
 }
 
 TEST(CampaignSlurm, BadCampaignIsExitTwoWithOneLine) {
@@ -144,7 +174,10 @@ TEST(CampaignCli, LocalCampaignWritesTablesReportAndFigures) {
   const std::string dir = testing::FreshDir("cli_local");
   const std::string file = testing::TinyCampaign(dir,
                                                  "grid:\n  - {key: arm.link2.first_mode_hz, values: [5, 7]}\n"
-                                                 "  - {key: arm.initial_q2_deg, values: [60, 120]}\n");
+                                                 "  - {key: arm.initial_q2_deg, values: [60, 120]}\n"
+                                                 "heatmaps:\n  - {x: arm.initial_q2_deg, y: arm.link2.first_mode_hz}\n"
+                                                 "  - {x: arm.link2.first_mode_hz, y: arm.initial_q2_deg, "
+                                                 "over_others: best}\n");
   const std::string out = dir + "/out", log = dir + "/log.txt";
   ASSERT_EQ(std::system((std::string(BEAMGUIDE_CLI) + " campaign " + file + " --out " + out + " --jobs 2 > " + log +
                          " 2>&1").c_str()),
@@ -159,6 +192,9 @@ TEST(CampaignCli, LocalCampaignWritesTablesReportAndFigures) {
   EXPECT_NE(report.find("| max_error_mm | joint | 4 |"), std::string::npos) << report;
   if (text.find("plots skipped") == std::string::npos) {  // a python with matplotlib
     EXPECT_TRUE(std::filesystem::exists(out + "/heatmap_max_error_mm.png")) << text;
+    // the second heatmap, its axes swapped, is named by them
+    EXPECT_TRUE(std::filesystem::exists(out + "/heatmap_max_error_mm__arm-initial_q2_deg__arm-link2-first_mode_hz.png"))
+        << text;
     EXPECT_NE(report.find("(heatmap_max_error_mm.png)"), std::string::npos) << report;
   }
   ASSERT_EQ(std::system((std::string(BEAMGUIDE_CLI) + " campaign " + file + " --out " + out + " --resume --no-plots > " +
