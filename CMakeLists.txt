@@ -38,6 +38,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # the raw frame container's per-frame CRC-32
 find_package(PkgConfig REQUIRED)
 # Bullet's CMake files carry relative paths; the double-precision build is
 # found through pkg-config and defines BT_USE_DOUBLE_PRECISION.

@@ -381,6 +381,8 @@ int RunRecord(const RecordArgs& args) {
   data::DatasetWriter::Params wp;
   wp.overwrite = args.overwrite;
   wp.png_compression = args.png_compression;
+  // a frozen benchmark keeps the container layout its checksum was published with
+  if (preset) wp.raw_container_version = 1;
   data::DatasetWriter writer(args.out, m, wp);
   const int threads = ThreadsOption(args.threads, "record");
   const std::int64_t total = sweep.frames();

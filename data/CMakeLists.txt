@@ -4,4 +4,4 @@ beamguide_module(beamguide_data data
   SOURCES dataset.cc csv.cc raw_frames.cc dataset_writer.cc frame_source.cc prefetch_source.cc bench_runner.cc table.cc
     bench_agreement.cc detections_file.cc
   PUBLIC beamguide_common beamguide_vision opencv_core yaml-cpp
-  PRIVATE ${OpenCV_LIBS} Threads::Threads)
+  PRIVATE ${OpenCV_LIBS} Threads::Threads ZLIB::ZLIB)

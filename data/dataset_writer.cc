@@ -17,6 +17,7 @@ void DatasetWriter::Params::Validate() const {
   RequireInRange(png_compression, 0, 9, "dataset_writer.png_compression");
   if (queue_frames < 1) throw ConfigError("dataset_writer.queue_frames must be >= 1");
   if (batch_frames < 1) throw ConfigError("dataset_writer.batch_frames must be >= 1");
+  RequireInRange(raw_container_version, 1, 2, "dataset_writer.raw_container_version");
 }
 
 DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest)
@@ -60,7 +61,7 @@ DatasetWriter::DatasetWriter(std::string folder, DatasetManifest manifest, Param
 
   if (manifest_.frame_storage == FrameStorage::kRaw) {
     raw_ = std::make_unique<RawFrameWriter>((dir / kRawFramesFile).string(), manifest_.width_px,
-                                            manifest_.height_px, manifest_.bit_depth);
+                                            manifest_.height_px, manifest_.bit_depth, params_.raw_container_version);
   }
   const std::string csv_path = (dir / kFramesCsv).string();
   csv_ = std::fopen(csv_path.c_str(), "wb");

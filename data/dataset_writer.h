@@ -53,6 +53,9 @@ class DatasetWriter {
     bool background = true;      // encode and write on a worker thread
     int queue_frames = 256;      // frames waiting for the worker before Append blocks
     int batch_frames = 32;       // the worker is woken when this many wait (else every 20 ms)
+    // frames.raw layout (data/raw_frames.h): 2 adds a CRC-32 to every frame;
+    // 1 keeps the older bytes (a frozen benchmark must not change them)
+    int raw_container_version = kRawContainerVersion;
 
     template <class V>
     void VisitFields(V& v) {
@@ -62,6 +65,7 @@ class DatasetWriter {
       v("background", background);
       v("queue_frames", queue_frames);
       v("batch_frames", batch_frames);
+      v("raw_container_version", raw_container_version);
     }
     void Validate() const;
   };

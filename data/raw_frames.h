@@ -2,10 +2,16 @@
 // append-only binary file of fixed-size frames, so recording a frame costs a
 // memcpy and a write instead of a PNG encode.
 //
-//   offset 0   32-byte header: magic "BGRAWFR1", then little-endian uint32
-//              width_px, height_px, bytes_per_px (1 or 2), bit_depth, and 8 zero bytes
-//   offset 32  frame 0: height_px rows of width_px pixels, row-major, little-endian
-//   ...        frame k at 32 + k * width_px * height_px * bytes_per_px
+//   offset 0   32-byte header: magic "BGRAWFR2", then little-endian uint32
+//              width_px, height_px, bytes_per_px (1 or 2), bit_depth,
+//              trailer_bytes (4), and 4 zero bytes
+//   offset 32  frame 0: height_px rows of width_px pixels, row-major, little-endian,
+//              then its CRC-32 (zlib's, of the frame's bytes as stored; uint32)
+//   ...        frame k at 32 + k * (F + 4), F = width_px * height_px * bytes_per_px
+//
+// Version 1 ("BGRAWFR1", trailer_bytes 0: frames back to back, no checksum) is
+// still read, and written where the bytes must not change (a frozen
+// benchmark). A frame whose checksum disagrees is reported by its number.
 //
 // A frames.csv row names a frame as "frames.raw#k". The writer appends frame
 // k's bytes and flushes them before the row naming it is written, so a row
@@ -24,6 +30,7 @@ namespace beamguide::data {
 
 inline constexpr const char* kRawFramesFile = "frames.raw";
 inline constexpr std::int64_t kRawHeaderBytes = 32;
+inline constexpr int kRawContainerVersion = 2;  // what RawFrameWriter writes by default
 
 // Bytes per pixel of frames with `bit_depth` significant bits: 1 up to 8, else 2.
 inline int RawBytesPerPixel(int bit_depth) { return bit_depth > 8 ? 2 : 1; }
@@ -31,7 +38,8 @@ inline int RawBytesPerPixel(int bit_depth) { return bit_depth > 8 ? 2 : 1; }
 // Appends frames to a new container (truncating any old file at `path`).
 class RawFrameWriter {
  public:
-  RawFrameWriter(std::string path, int width_px, int height_px, int bit_depth);
+  // `version` 2 (a CRC-32 after each frame) or 1 (none; the old layout).
+  RawFrameWriter(std::string path, int width_px, int height_px, int bit_depth, int version = kRawContainerVersion);
   ~RawFrameWriter();
   RawFrameWriter(const RawFrameWriter&) = delete;
   RawFrameWriter& operator=(const RawFrameWriter&) = delete;
@@ -50,6 +58,7 @@ class RawFrameWriter {
  private:
   std::string path_;
   int width_px_, height_px_, bytes_per_px_;
+  bool checksums_;
   std::FILE* file_ = nullptr;
   std::int64_t frames_ = 0;
   std::vector<unsigned char> scratch_;  // byte-swapped copy on a big-endian host
@@ -69,14 +78,17 @@ class RawFrameReader {
   // Frames wholly present in the file now (a torn last frame does not count).
   std::int64_t whole_frames() const;
   // Reads frame `slot` into a new image; false (and `reason`) if the slot is
-  // negative or not wholly in the file.
+  // negative, not wholly in the file, or (version 2) its checksum disagrees.
   bool Read(std::int64_t slot, cv::Mat& image, std::string& reason) const;
   const std::string& path() const { return path_; }
+  int version() const { return version_; }
 
  private:
   std::string path_;
   int width_px_, height_px_, bit_depth_, bytes_per_px_;
   std::int64_t frame_bytes_;
+  int version_ = 1;
+  std::int64_t trailer_bytes_ = 0;  // after each frame: its CRC-32 in version 2
   int fd_ = -1;
 };
 

@@ -5,8 +5,9 @@ Usage: detect_centroid.py DATASET > detections.csv
        beamguide score DATASET detections.csv --name centroid --compare cog,gauss-mle
 
 Reads a raw dataset (`beamguide record --preset benchmark-v1`; data/FORMAT.md
-"frames.raw": a 32-byte header "BGRAWFR1", width, height, bytes per pixel, bit
-depth as little-endian uint32, then the frames) and the frame index of each row
+"frames.raw": a 32-byte header "BGRAWFR1" or "BGRAWFR2", width, height, bytes
+per pixel, bit depth, bytes after each frame as little-endian uint32, then the
+frames, each followed in version 2 by its CRC-32) and the frame index of each row
 of frames.csv (not its truth), and writes one row per frame: frame, found,
 u_px, v_px. The detector: the median as background, the centroid of the pixels
 more than 5 robust sigma above it, within 3 px of the brightest; found when at
@@ -22,15 +23,18 @@ import numpy as np
 def frames(dataset):
     with open(f"{dataset}/frames.raw", "rb") as f:
         header = f.read(32)
-    if header[:8] != b"BGRAWFR1":
-        sys.exit(f"{dataset}/frames.raw: not a beamguide raw container")
-    width, height, bytes_per_px, _bit_depth = struct.unpack("<4I", header[8:24])
-    pixels = np.memmap(f"{dataset}/frames.raw", dtype="<u2" if bytes_per_px == 2 else "u1", mode="r", offset=32)
-    size = width * height
+    if header[:8] not in (b"BGRAWFR1", b"BGRAWFR2"):
+        sys.exit(f"{dataset}/frames.raw: not a beamguide raw container of version 1 or 2")
+    width, height, bytes_per_px, _bit_depth, trailer = struct.unpack("<5I", header[8:28])
+    raw = np.memmap(f"{dataset}/frames.raw", dtype="u1", mode="r", offset=32)
+    frame_bytes = width * height * bytes_per_px
+    stride = frame_bytes + (trailer if header[:8] == b"BGRAWFR2" else 0)
+    dtype = np.dtype("<u2" if bytes_per_px == 2 else "u1")
     with open(f"{dataset}/frames.csv", newline="") as f:
         for row in csv.DictReader(f):
             slot = int(row["file"].split("#")[1])
-            yield int(row["index"]), np.asarray(pixels[slot * size:(slot + 1) * size], float).reshape(height, width)
+            data = raw[slot * stride:slot * stride + frame_bytes]
+            yield int(row["index"]), np.frombuffer(data, dtype).astype(float).reshape(height, width)
 
 
 def centroid(image):

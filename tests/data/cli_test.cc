@@ -198,7 +198,7 @@ TEST(Cli, RecordRendersTheSameBytesOnAnyThreadCountAndStorage) {
   ASSERT_EQ(Cli(base + "/png1' --format png --threads 1").code, 0);
   EXPECT_EQ(ReadText(dir + "/raw1/frames.raw"), ReadText(dir + "/raw2/frames.raw"));
   EXPECT_EQ(ReadText(dir + "/raw1/frames.csv"), ReadText(dir + "/raw2/frames.csv"));
-  EXPECT_EQ(fs::file_size(dir + "/raw1/frames.raw"), 32u + 48u * 48u * 40u * 2u);
+  EXPECT_EQ(fs::file_size(dir + "/raw1/frames.raw"), 32u + 48u * (48u * 40u * 2u + 4u));  // each frame and its CRC-32
   const auto m = OpenFrameSource(dir + "/raw1")->info().manifest;
   EXPECT_EQ(m.frame_storage, FrameStorage::kRaw);
   EXPECT_EQ(m.format_version, 2);
@@ -292,7 +292,7 @@ TEST(Cli, TruncatedRawContainerFailsClearlyOrIsSkipped) {
   const std::string out = dir + "/out";
   ASSERT_EQ(Cli("replay '" + dir + "/ds' --out '" + out + "' --quiet").code, 0);
   const std::string good = ReadText(out + "/detections.csv");
-  fs::resize_file(dir + "/ds/frames.raw", 32 + 9 * 48 * 40 * 2 + 100);  // frames 0..8 whole, 9 torn, 10 and 11 gone
+  fs::resize_file(dir + "/ds/frames.raw", 32 + 9 * (48 * 40 * 2 + 4) + 100);  // frames 0..8 whole, 9 torn, 10 and 11 gone
   Result r = Cli("replay '" + dir + "/ds' --out '" + out + "' --quiet");
   EXPECT_EQ(r.code, 3);
   EXPECT_NE(r.err.find("ds/frames.raw (" + dir + "/ds/frames.csv line 11): frame 9 is cut short (a torn write): "

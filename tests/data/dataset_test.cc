@@ -108,8 +108,8 @@ TEST_P(RoundTrip, PixelsAndTruthComeBackBitForBit) {
   // the storage is what the manifest says, and nothing else
   EXPECT_EQ(fs::exists(fs::path(dir) / "frames.raw"), storage == FrameStorage::kRaw);
   EXPECT_EQ(fs::exists(fs::path(dir) / "frames"), storage == FrameStorage::kPng);
-  if (storage == FrameStorage::kRaw) {  // 32-byte header + 25 frames of 32x24 uint16
-    EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 25u * 32u * 24u * 2u);
+  if (storage == FrameStorage::kRaw) {  // 32-byte header + 25 frames of 32x24 uint16, each with its CRC-32
+    EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 25u * (32u * 24u * 2u + 4u));
   }
   EXPECT_EQ(m.extra_columns, TestManifest().extra_columns);
   ASSERT_EQ(m.conditions.size(), 2u);
@@ -189,8 +189,8 @@ TEST(RawFrames, ByteLayoutIsDocumented) {
     w.Append(f, nullptr);
   }
   const std::string bytes = ReadText(fs::path(dir) / "frames.raw");
-  ASSERT_EQ(bytes.size(), 32u + 2u * 12u);
-  EXPECT_EQ(bytes.substr(0, 8), "BGRAWFR1");
+  ASSERT_EQ(bytes.size(), 32u + 2u * (12u + 4u));  // each frame and its CRC-32
+  EXPECT_EQ(bytes.substr(0, 8), "BGRAWFR2");
   auto u32 = [&](std::size_t at) {
     std::uint32_t v = 0;
     for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
@@ -203,7 +203,15 @@ TEST(RawFrames, ByteLayoutIsDocumented) {
   EXPECT_EQ(static_cast<unsigned char>(bytes[32]), 0x02);  // pixel (0,0) = 0x0102, low byte first
   EXPECT_EQ(static_cast<unsigned char>(bytes[33]), 0x01);
   EXPECT_EQ(static_cast<unsigned char>(bytes[32 + 10]), 0x0b);  // pixel (2,1) = 0x0a0b
-  EXPECT_EQ(bytes.substr(32, 12), bytes.substr(44, 12));
+  EXPECT_EQ(u32(24), 4u);  // trailer bytes: the CRC-32
+  EXPECT_EQ(bytes.substr(32, 16), bytes.substr(48, 16));
+  // zlib's CRC-32 of the 12 stored bytes, computed by hand: reflected polynomial 0xEDB88320
+  std::uint32_t crc = 0xffffffffu;
+  for (int i = 0; i < 12; ++i) {
+    crc ^= static_cast<unsigned char>(bytes[32 + i]);
+    for (int b = 0; b < 8; ++b) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  EXPECT_EQ(u32(44), crc ^ 0xffffffffu);
   const std::string csv = ReadText(fs::path(dir) / "frames.csv");
   EXPECT_NE(csv.find("\n0,0,frames.raw#0,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\n0,0,frames.raw#1,"), std::string::npos) << csv;
@@ -227,7 +235,7 @@ TEST(RawFrames, EightBitFramesTakeOneBytePerPixel) {
     f.image = img(cv::Rect(0, 0, 8, 4)).clone();
     w.Append(f, nullptr);
   }
-  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 32u);
+  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 32u + 4u);
   FrameRecord r;
   auto src = OpenFrameSource(dir);
   ASSERT_TRUE(src->Next(r));
@@ -258,7 +266,7 @@ TEST(RawFrames, CrashLeavesATornTailThatNoRowClaims) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_NE(ReadText(fs::path(dir) / "manifest.yaml").find("frame_count: 0"), std::string::npos);
-  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 7u * 32u * 24u * 2u);
+  EXPECT_EQ(fs::file_size(fs::path(dir) / "frames.raw"), 32u + 7u * (32u * 24u * 2u + 4u));
   {  // frame 7 was being written: half its pixels, a third of its row
     std::ofstream raw(fs::path(dir) / "frames.raw", std::ios::app | std::ios::binary);
     raw << std::string(700, 'x');
@@ -312,7 +320,7 @@ class RawDamage : public ::testing::Test {
 
 TEST_F(RawDamage, TruncatedContainerNamesFileLineAndFrame) {
   // frames 0..3 whole, frame 4 cut in half, frame 5 gone
-  fs::resize_file(fs::path(dir_) / "frames.raw", 32 + 4 * 32 * 24 * 2 + 700);
+  fs::resize_file(fs::path(dir_) / "frames.raw", 32 + 4 * (32 * 24 * 2 + 4) + 700);
   const std::string e = Error();
   EXPECT_NE(e.find("frames.raw (" + dir_ + "/frames.csv line 6): frame 4 is cut short (a torn write): the file holds 4 whole frames"),
             std::string::npos) << e;
@@ -324,6 +332,66 @@ TEST_F(RawDamage, TruncatedContainerNamesFileLineAndFrame) {
   EXPECT_NE(warnings[0].find("frame 4 is cut short"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[1].find("line 7): frame 5 is past the end"), std::string::npos) << warnings[1];
   EXPECT_NE(warnings[1].find("(skipped)"), std::string::npos);
+}
+
+// one flipped bit inside frame 3 (or in its stored checksum): the frame is named, the others read
+TEST_F(RawDamage, AFlippedBitIsFoundAndNamesTheFrame) {
+  const std::int64_t stride = 32 * 24 * 2 + 4;
+  for (const std::int64_t at : {32 + 3 * stride + 777, 32 + 3 * stride + stride - 2}) {
+    SetUp();
+    {
+      std::fstream f(fs::path(dir_) / "frames.raw", std::ios::in | std::ios::out | std::ios::binary);
+      f.seekg(at);
+      const char c = static_cast<char>(f.get());
+      f.seekp(at);
+      f.put(static_cast<char>(c ^ 0x10));
+    }
+    const std::string e = Error();
+    EXPECT_NE(e.find("frames.raw (" + dir_ + "/frames.csv line 5): frame 3 is damaged: stored CRC-32 "),
+              std::string::npos) << e;
+    EXPECT_NE(e.find("a flipped bit"), std::string::npos) << e;
+    std::vector<std::string> warnings;
+    std::size_t frames = 0;
+    EXPECT_EQ(Error(true, &warnings, &frames), "no error");
+    EXPECT_EQ(frames, 5u);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("frame 3 is damaged"), std::string::npos) << warnings[0];
+  }
+}
+
+// a version-1 container (no checksums; what a frozen benchmark keeps) still reads, bit for bit
+TEST(RawContainer, VersionOneStillReadsBitForBit) {
+  const std::string dir = FreshDir("raw_version1");
+  DatasetManifest m = TestManifest();
+  m.frame_storage = FrameStorage::kRaw;
+  DatasetWriter::Params p;
+  p.raw_container_version = 1;
+  Written written;
+  {
+    DatasetWriter w(dir, m, p);
+    written = WriteFrames(w, 4, 5);
+  }
+  const std::string bytes = ReadText(fs::path(dir) / "frames.raw");
+  EXPECT_EQ(bytes.substr(0, 8), "BGRAWFR1");
+  EXPECT_EQ(bytes.size(), 32u + 4u * 32u * 24u * 2u);
+  const auto all = ReadAll(*OpenFrameSource(dir));
+  ASSERT_EQ(all.size(), 4u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(cv::norm(all[i].frame.image, written.frames[i].image, cv::NORM_INF), 0.0) << i;
+  }
+  p.raw_container_version = 3;
+  EXPECT_THROW(DatasetWriter(dir + "/v3", m, p), ConfigError);
+  // a later version this build does not know is named as such
+  std::string later = bytes;
+  later[7] = '9';
+  std::ofstream(fs::path(dir) / "frames.raw", std::ios::binary | std::ios::trunc) << later;
+  try {
+    ReadAll(*OpenFrameSource(dir));
+    ADD_FAILURE() << "read a version-9 container";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("of a version this build does not read (magic BGRAWFR9"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(RawDamage, ImpossibleFrameIndexNamesTheLine) {
