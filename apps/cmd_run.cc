@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/interrupt_signal.h"
 #include "apps/plots.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
@@ -90,11 +91,26 @@ int Run(const RunOptions& o) {
                        "run");
     };
   }
-  const sim::RunResult result = sim::RunScenario(scenario, progress, record);
-  if (recorder) std::fprintf(stderr, "recorded %lld frames into %s\n", static_cast<long long>(recorder->Finish()),
-                             o.record.c_str());
+  // Ctrl-C or SIGTERM ends the simulation early; what ran is written below
+  const sim::RunResult result = sim::RunScenario(scenario, progress, record, &StopOnInterruptSignals());
+  const double stopped_s = result.timing.simulated_s;
+  if (recorder) {
+    // an interrupted run's dataset stays complete: false, and says where it stopped
+    const std::int64_t frames = result.interrupted
+                                    ? recorder->Finish(false, {{"interrupted_at_s", data::FormatDouble(stopped_s)}})
+                                    : recorder->Finish();
+    std::fprintf(stderr, "recorded %lld frames into %s%s\n", static_cast<long long>(frames), o.record.c_str(),
+                 result.interrupted ? " (interrupted: complete: false)" : "");
+  }
   const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
   sim::WriteRunFolder(o.out, scenario, result, m);
+  if (result.interrupted) {
+    if (isatty(fileno(stderr)) && !o.quiet) std::fprintf(stderr, "\n");
+    std::fprintf(stderr,
+                 "%s: interrupted at %.4f s of %.4g s; %s holds what ran (metrics.json says complete: false)\n",
+                 scenario.name.c_str(), stopped_s, scenario.duration_s, o.out.c_str());
+    return 128 + InterruptSignal();
+  }
   if (!o.no_plots) PlotRunFolder(o.out);
   std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller.mode.c_str(),
               scenario.sensor.type.c_str(), scenario.detector_name().c_str());

@@ -1,5 +1,8 @@
 #include "beamguide/control/controller.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "beamguide/common/errors.h"
 
 namespace beamguide::control {
@@ -15,7 +18,25 @@ void Controller::Params::Validate() const {
   joint.Validate();
   supervisor.Validate();
   reacquisition.Validate();
+  gate.Validate();
 }
+
+namespace {
+
+// three frames of the sensor, but never less than two control ticks
+double StaleAfter(const SensorGateParams& g, const SensorModel& sensor, const NominalModel& model) {
+  if (g.stale_after_s > 0.0) return g.stale_after_s;
+  return std::max(3.0 * sensor.frame_period_s + sensor.latency_s, 2.0 * model.period_s);
+}
+
+// the most the joint-2 count can change in one tick at the speed limit, plus the slack
+std::int64_t MaxEncoder2Step(const Controller::Params& p, const NominalModel& model) {
+  const Encoder e(model.encoder2);
+  const double per_tick_rad = p.follower.limits.max_speed2_rad_s * model.period_s;
+  return static_cast<std::int64_t>(std::ceil(per_tick_rad / e.rad_per_count())) + p.gate.encoder2_slack_counts;
+}
+
+}  // namespace
 
 Controller::Controller(const Params& params, const NominalModel& model, const SensorModel& sensor)
     : params_((params.Validate(), params)),
@@ -29,12 +50,16 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       encoder1_(model.encoder1),
       encoder2_(model.encoder2),
       theta2_reader_(encoder2_),
+      gate_(params.gate, StaleAfter(params.gate, sensor, model)),
+      encoder2_gate_(MaxEncoder2Step(params, model), params.gate.encoder2_max_held_ticks),
       previous_law_(supervisor_.law()) {}
 
 void Controller::Start(std::int64_t encoder1_count, std::int64_t encoder2_count, const Eigen::Vector2d& start_W) {
   q_hold_ = {encoder1_.Angle(encoder1_count), encoder2_.Angle(encoder2_count)};
   theta1_.Anchor(start_W, Eigen::Vector2d::Zero(), encoder2_.Angle(encoder2_count));
   theta2_reader_.Reset(encoder2_count);
+  encoder2_gate_.Start(encoder2_count);
+  encoder2_used_ = encoder2_count;
   sensor_started_ = false;
 }
 
@@ -43,15 +68,18 @@ void Controller::Estimate(const Input& in) {
     q_est_ = {encoder1_.Angle(in.encoder1_count), encoder2_.Angle(in.encoder2_count)};
     return;
   }
+  // only believable readings go on (control/measurement_gate.h)
+  encoder2_used_ = encoder2_gate_.Check(in.encoder2_count);
+  gated_ = gate_.Check(in.time_s, in.detection_valid, in.detection_fresh, in.offset_T_m);
   // theta2 read between the coarse count's edges with the speed sent last tick
   q_est_[1] = params_.theta2_interpolation
-                  ? theta2_reader_.Update(in.encoder2_count, last_sent_[1], model_.period_s)
-                  : encoder2_.Angle(in.encoder2_count);
+                  ? theta2_reader_.Update(encoder2_used_, last_sent_[1], model_.period_s)
+                  : encoder2_.Angle(encoder2_used_);
   // theta1 from the sighting (no joint-1 encoder)
-  if (in.detection_valid && in.detection_fresh) {
-    theta1_.Anchor(in.beam_W_m, in.offset_T_m, q_est_[1]);
+  if (gated_.valid && gated_.fresh) {
+    theta1_.Anchor(in.beam_W_m, gated_.offset_T_m, q_est_[1]);
     const Eigen::Vector2d q(theta1_.theta1_rad(), q_est_[1]);
-    const Eigen::Vector2d seen_W = ForwardKinematics(model_.geometry, q) + ToolToWorld(q.sum(), in.offset_T_m);
+    const Eigen::Vector2d seen_W = ForwardKinematics(model_.geometry, q) + ToolToWorld(q.sum(), gated_.offset_T_m);
     recovery_.Observe(in.time_s, in.beam_W_m, seen_W);
   }
   q_est_[0] = theta1_.theta1_rad();
@@ -76,7 +104,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   // Until the sensor's first measurement arrives (its exposure and readout
   // latency after the start) nothing has been missed: the supervisor waits.
   if (in.detection_fresh) sensor_started_ = true;
-  if (sensor_started_) supervisor_.Update(in.time_s, in.detection_valid, recovery_.ReadyToTrack(in.offset_T_m));
+  if (sensor_started_) supervisor_.Update(in.time_s, gated_.valid, gated_.valid && recovery_.ReadyToTrack(gated_.offset_T_m));
   recovery_.Plan(in.time_s, announced, ForwardKinematics(model_.geometry, q), supervisor_);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();
@@ -100,9 +128,9 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   Eigen::Vector2d qd = Eigen::Vector2d::Zero();  // kStop: ramp to rest through the blend
   if (law == ActiveLaw::kEndpoint) {
     EndpointFollower::Input f;
-    f.offset_T_m = in.offset_T_m;
-    f.offset_valid = in.detection_valid;
-    f.encoder2_count = in.encoder2_count;
+    f.offset_T_m = gated_.offset_T_m;
+    f.offset_valid = gated_.valid;
+    f.encoder2_count = encoder2_used_;
     // the announced beam velocity, or with none announced the one seen
     const Eigen::Vector2d v_beam_W =
         IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
@@ -122,7 +150,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
       // held) on the predicted beam velocity; its output is not used
       EndpointFollower::Input f;
       f.offset_valid = false;
-      f.encoder2_count = in.encoder2_count;
+      f.encoder2_count = encoder2_used_;
       f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, ref.v_W);
       follower_.Step(f);
     }

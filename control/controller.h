@@ -32,6 +32,7 @@
 #include "beamguide/control/encoder.h"
 #include "beamguide/control/endpoint_follower.h"
 #include "beamguide/control/joint_feedback.h"
+#include "beamguide/control/measurement_gate.h"
 #include "beamguide/control/nominal_model.h"
 #include "beamguide/control/recovery.h"
 #include "beamguide/control/search_pattern.h"
@@ -53,6 +54,7 @@ class Controller {
     JointFeedbackController::Params joint;
     Supervisor::Params supervisor;
     Recovery::Params reacquisition;  // endpoint mode: prediction and search while the beam is lost
+    SensorGateParams gate;           // endpoint mode: what a measurement or count must be to be used
 
     template <class V>
     void VisitFields(V& v) {
@@ -63,6 +65,7 @@ class Controller {
       v.Child("joint", joint);
       v.Child("supervisor", supervisor);
       v.Child("reacquisition", reacquisition);
+      v.Child("gate", gate);
     }
     void Validate() const;  // also the blocks' own Validate()
     ControlMode control_mode() const { return mode == "joint" ? ControlMode::kJoint : ControlMode::kEndpoint; }
@@ -113,6 +116,10 @@ class Controller {
 
   ControlMode mode() const { return mode_; }
   const std::vector<SupervisorEvent>& events() const { return supervisor_.events(); }
+  // Endpoint mode: this tick's verdict on the measurement, and the totals refused.
+  GateVerdict gate_verdict() const { return gated_.verdict; }
+  std::int64_t measurements_rejected() const { return gate_.rejected(); }
+  std::int64_t encoder2_counts_rejected() const { return encoder2_gate_.rejected(); }
 
  private:
   Output DecideEndpoint(const Input& in);
@@ -129,6 +136,10 @@ class Controller {
   Theta1Estimator theta1_;
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
+  MeasurementGate gate_;
+  Encoder2Gate encoder2_gate_;
+  MeasurementGate::Result gated_;      // this tick's measurement, as the gate let it through
+  std::int64_t encoder2_used_ = 0;     // this tick's joint-2 count, as its gate let it through
   ActiveLaw previous_law_;
   bool sensor_started_ = false;  // a first measurement has arrived
   bool warm_follower_ = true;  // the follower runs beside the prediction: no reset at the return

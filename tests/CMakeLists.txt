@@ -34,6 +34,10 @@ add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME slurm.backend COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_backend_test.sh $<TARGET_FILE:beamguide>
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm.backend PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
+# Ctrl-C / SIGTERM during `run`: exit 128 + signal, the run folder and recording keep what ran
+add_test(NAME run.interrupted_keeps_what_ran
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_interrupt_test.sh $<TARGET_FILE:beamguide> ${PROJECT_SOURCE_DIR})
+set_tests_properties(run.interrupted_keeps_what_ran PROPERTIES TIMEOUT 300)
 add_test(NAME layering.libraries_do_not_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/libraries_do_not_plot_test.sh ${PROJECT_SOURCE_DIR})
 
 # a detector written outside the project, scored on the frozen benchmark (README "Benchmark your own detector")

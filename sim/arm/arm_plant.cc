@@ -174,6 +174,16 @@ void ArmPlant::AddTipMass(double mass_kg) {
   s.body.SetInertias(s.mp->chain);
 }
 
+void ArmPlant::SetDriveFault(int joint, double torque_limit_fraction, bool seized) {
+  if (joint != 1 && joint != 2) throw ConfigError("drive fault: joint must be 1 or 2 (got " + std::to_string(joint) + ")");
+  if (!(torque_limit_fraction > 0.0 && torque_limit_fraction <= 1.0)) {
+    throw ConfigError("drive fault: torque_limit_fraction must be in (0, 1] (got " + FormatValue(torque_limit_fraction) + ")");
+  }
+  Drive& d = impl_->drives[static_cast<std::size_t>(joint - 1)];
+  d.set_torque_limit_fraction(torque_limit_fraction);
+  d.set_seized(seized);
+}
+
 void ArmPlant::Step() { impl_->Step(); }
 
 void ArmPlant::Advance(double duration_s) {

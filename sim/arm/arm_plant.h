@@ -280,6 +280,10 @@ class ArmPlant {
   // the state is kept (the mass moves with the tip). derived() then describes
   // the arm with it. ConfigError if the tip mass would not stay positive.
   void AddTipMass(double mass_kg);
+  // A drive fault on joint 1 or 2 from the next step (Drive::set_*): the
+  // fraction (0..1] of its torque limit it can give, and whether it is seized.
+  // ConfigError for another joint or fraction. (1, false) ends the fault.
+  void SetDriveFault(int joint, double torque_limit_fraction, bool seized);
 
   void Step();
   // A whole number of steps; throws ConfigError if duration_s is not one.

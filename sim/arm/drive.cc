@@ -45,14 +45,16 @@ Drive::Output Drive::Step(const Input& in) {
   // speed loop: PI with the torque limit and conditional integration
   const double ev = in.speed_reference_rad_s - s_.motor_speed_rad_s;
   const double raw = p_.velocity_gain_n_m_s_per_rad * ev + p_.velocity_integral_gain_n_m_per_rad * s_.speed_error_integral_rad;
-  const double lim = p_.torque_limit_n_m;
+  const double lim = p_.torque_limit_n_m * torque_fraction_;
   const double cmd = std::clamp(raw, -lim, lim);
   if (cmd == raw || (raw > lim && ev < 0.0) || (raw < -lim && ev > 0.0)) s_.speed_error_integral_rad += ev * h;
   // motor side with exact Coulomb stick-slip: friction can stop the rotor within the step, never reverse it
   const double v_free = s_.motor_speed_rad_s + h * (cmd - torque_g) / p_.motor_inertia_kg_m2;
   const double dv_fric = h * p_.motor_friction_n_m / p_.motor_inertia_kg_m2;
   double v_new = 0.0;
-  if (v_free > dv_fric) {
+  if (seized_) {
+    v_new = 0.0;
+  } else if (v_free > dv_fric) {
     v_new = v_free - dv_fric;
   } else if (v_free < -dv_fric) {
     v_new = v_free + dv_fric;

@@ -65,9 +65,18 @@ class Drive {
   const State& state() const { return s_; }
   const Params& params() const { return p_; }
 
+  // Faults: the amplifier gives only this fraction (0..1) of its torque limit
+  // (a hot or failing amplifier), or the motor side is seized (a jammed gear
+  // or a brake that engaged: held at rest, its speed loop still running and
+  // saturating, its integral held by the conditional integration).
+  void set_torque_limit_fraction(double fraction) { torque_fraction_ = fraction; }
+  void set_seized(bool seized) { seized_ = seized; }
+
  private:
   Params p_;
   State s_;
+  double torque_fraction_ = 1.0;
+  bool seized_ = false;
 };
 
 }  // namespace beamguide::sim

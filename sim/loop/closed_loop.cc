@@ -11,6 +11,7 @@
 #include "beamguide/guidance/path_program.h"
 #include "beamguide/sim/arm/arm_plant.h"
 #include "beamguide/sim/loop/announcements.h"
+#include "beamguide/sim/loop/fault_injector.h"
 
 namespace beamguide::sim {
 
@@ -90,7 +91,8 @@ class ClosedLoop {
         sensor_(MakeSensorChain(s.sensor, s.detector, Rng(s.seed).Split("sensor"))),
         detector_geometry_(sensor_->geometry()),
         controller_(s.controller, s.NominalModel(), SensorModelOf(s.sensor)),
-        events_(s.disturbances) {
+        events_(s.disturbances),
+        faults_(s.faults) {
     InstallForces(s, plant_);
     manipulator_.Reset(program_.start_W());
     const ArmState initial = plant_.State();
@@ -103,27 +105,47 @@ class ClosedLoop {
     recording_ = static_cast<bool>(record);
   }
 
-  RunResult Run(const std::function<void(double)>& progress) {
+  RunResult Run(const std::function<void(double)>& progress, const std::atomic<bool>* interrupt) {
     RunResult result;
     for (const auto& d : s_.disturbances) {
       result.events.push_back({d.time_s, "disturbance",
                                d.type == "payload" ? "payload of " + FormatValue(d.mass_kg) + " kg at the tip"
                                                    : d.type + " in the " + d.frame + " frame"});
     }
+    for (const FaultSpec& f : s_.faults) {
+      if (f.start_s >= s_.duration_s) continue;
+      result.events.push_back({f.start_s, "fault", f.kind + " starts"});
+      if (f.end_s < s_.duration_s) result.events.push_back({f.end_s, "fault", f.kind + " ends"});
+    }
+    const std::size_t disturbance_events = result.events.size();
     const std::int64_t ticks = static_cast<std::int64_t>(std::llround(s_.duration_s / s_.control_period_s));
     result.samples.reserve(static_cast<std::size_t>(ticks / s_.log.decimate + 1));
     const std::int64_t progress_every = std::max<std::int64_t>(1, ticks / 20);
     LoopTiming& timing = result.timing;
     bool beam_was_on = true;
 
+    std::int64_t ticks_run = 0;
     for (std::int64_t n = 0; n < ticks; ++n) {
       const double t = static_cast<double>(n) * s_.control_period_s;
+      if (interrupt && interrupt->load(std::memory_order_relaxed)) {
+        result.interrupted = true;
+        result.events.push_back({t, "interrupted", "stopped before the scenario's end at " + FormatValue(s_.duration_s) + " s"});
+        break;
+      }
+      ticks_run = n + 1;
       const auto control_start = Clock::now();
       const Sensed sensed = Sense(t);
       const control::Controller::Input in = ControllerInput(t, sensed);
       controller_.Estimate(in);
       const control::Controller::Output out = controller_.Decide(in);
       mode_ = out.mode;
+      // the first tick of each refusal by the controller's gates
+      if (controller_.gate_verdict() != last_verdict_) {
+        last_verdict_ = controller_.gate_verdict();
+        if (last_verdict_ != control::GateVerdict::kNone) {
+          result.events.push_back({t, "rejected", control::ToString(last_verdict_)});
+        }
+      }
       if (sensed.command.beam_on != beam_was_on) {
         result.events.push_back({t, sensed.command.beam_on ? "beam_on" : "beam_off",
                                  sensed.command.interrupted ? "interruption" : "program"});
@@ -143,13 +165,21 @@ class ClosedLoop {
                                    e.reason,
                                e.from, e.to});
     }
+    if (result.interrupted) {  // scheduled disturbances the run did not reach did not happen
+      const double stop_s = static_cast<double>(ticks_run) * s_.control_period_s;
+      result.events.erase(std::remove_if(result.events.begin(), result.events.begin() + disturbance_events,
+                                         [stop_s](const LoopEvent& e) { return e.time_s > stop_s; }),
+                          result.events.begin() + disturbance_events);
+    }
     std::stable_sort(result.events.begin(), result.events.end(),
                      [](const LoopEvent& a, const LoopEvent& b) { return a.time_s < b.time_s; });
     timing.render_s = sensor_->timing().render_s;
     timing.detect_s = sensor_->timing().detect_s;
     timing.frames = sensor_->timing().frames;
-    timing.simulated_s = ticks * s_.control_period_s;
-    if (progress) progress(1.0);
+    timing.simulated_s = static_cast<double>(ticks_run) * s_.control_period_s;
+    result.measurements_rejected = controller_.measurements_rejected();
+    result.encoder2_counts_rejected = controller_.encoder2_counts_rejected();
+    if (progress && !result.interrupted) progress(1.0);
     return result;
   }
 
@@ -163,12 +193,13 @@ class ClosedLoop {
   // sense: the newest finished measurement, the encoders, the announcements
   Sensed Sense(double t) {
     Sensed in;
-    in.measurement = sensor_->Poll(t);
+    in.measurement = faults_.Measurement(t, sensor_->Poll(t));
     in.fresh = in.measurement && in.measurement->index != last_frame_;
     if (in.measurement) last_frame_ = in.measurement->index;
     in.valid = in.measurement && in.measurement->measurement.found();
     if (in.valid) in.offset_T_m = {in.measurement->measurement.x_m, in.measurement->measurement.y_m};
     in.state = plant_.State();
+    in.state.encoder2_counts = faults_.Encoder2(t, in.state.encoder2_counts);
     in.command = program_.Sample(t);
     return in;
   }
@@ -196,6 +227,7 @@ class ClosedLoop {
     for (int k = 0; k < steps_per_tick_; ++k) {
       const double t_step = t + k * h;
       events_.ApplyBefore(t_step + h, plant_);
+      if (!faults_.empty()) faults_.ApplyToArm(t_step, plant_);
       const guidance::BeamRay ray = manipulator_.Step(h, program_.Sample(t_step));
       const auto p0 = Clock::now();
       plant_.Step();
@@ -262,6 +294,8 @@ class ClosedLoop {
   DetectorGeometry detector_geometry_;
   control::Controller controller_;
   DisturbanceEvents events_;
+  FaultInjector faults_;
+  control::GateVerdict last_verdict_ = control::GateVerdict::kNone;
   std::int64_t last_frame_ = -1;
   bool recording_ = false;
   control::SupervisorMode mode_ = control::SupervisorMode::kTracking;  // the last decided mode, for the recorder
@@ -270,11 +304,12 @@ class ClosedLoop {
 
 }  // namespace
 
-RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record) {
+RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record,
+                      const std::atomic<bool>* interrupt) {
   const auto wall_start = Clock::now();
   s.Validate();  // a scenario changed in code after loading is checked too
   ClosedLoop loop(s, record);
-  RunResult result = loop.Run(progress);
+  RunResult result = loop.Run(progress, interrupt);
   result.timing.wall_s = Seconds(wall_start, Clock::now());  // with the blocks' set-up
   return result;
 }

@@ -20,6 +20,7 @@
 // guidance system's announcements.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -77,6 +78,13 @@ struct RunResult {
   std::vector<LoopSample> samples;
   std::vector<LoopEvent> events;
   LoopTiming timing;
+  // the run was stopped by `interrupt` before its end: samples and events
+  // hold the time simulated until then (timing.simulated_s), and the last
+  // event is "interrupted"
+  bool interrupted = false;
+  // what the controller's gates refused (control/measurement_gate.h)
+  std::int64_t measurements_rejected = 0;
+  std::int64_t encoder2_counts_rejected = 0;
 };
 
 // The loop's state when a camera frame finished, for recording it.
@@ -90,7 +98,9 @@ using RecordSink =
 
 // Runs a scenario to its end. `progress(fraction)` is called now and then.
 // `record` (optional) receives every rendered camera frame with its truth.
+// `interrupt` (optional), read once per control tick, stops the run early
+// when it becomes true (a signal handler may set it): what ran is returned.
 RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress = {},
-                      const RecordSink& record = {});
+                      const RecordSink& record = {}, const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace beamguide::sim

@@ -34,6 +34,9 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["sensor"] = s.sensor.type;
   j["detector"] = s.detector_name();
   j["seed"] = s.seed;
+  // an interrupted run's metrics are those of the time it simulated
+  j["complete"] = !r.interrupted;
+  if (r.interrupted) j["interrupted_at_s"] = r.timing.simulated_s;
   j["settle_time_s"] = JsonNumber(m.settle_time_s);
   j["steady_error_mm"] = JsonNumber(m.steady_error_mm);
   j["steady_error_norm_mm"] = JsonNumber(m.steady_error_norm_mm);
@@ -56,6 +59,7 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
   j["safe_stop_at_s"] = JsonNumber(m.safe_stop_at_s >= 0 ? m.safe_stop_at_s : NAN);
   j["realtime_factor"] = m.realtime_factor;
   j["frames"] = r.timing.frames;
+  j["gate_rejected"] = {{"measurements", r.measurements_rejected}, {"encoder2_counts", r.encoder2_counts_rejected}};
   j["timing_s"] = {{"physics", r.timing.physics_s}, {"render", r.timing.render_s}, {"detect", r.timing.detect_s},
                    {"control", r.timing.control_s},  {"logging", r.timing.logging_s}, {"wall", r.timing.wall_s},
                    {"simulated", r.timing.simulated_s}};
@@ -65,7 +69,7 @@ std::string MetricsJson(const Scenario& s, const RunResult& r, const RunMetrics&
 void WriteRunFolder(const std::string& dir, const Scenario& s, const RunResult& r, const RunMetrics& m) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError("cannot create run folder " + dir + ": " + ec.message());
+  if (ec) throw OutputError("cannot create run folder " + dir + ": " + ec.message());
   YAML::Emitter config;
   config << s.Resolved();
   WriteFileAtomic(dir + "/config.yaml", std::string(config.c_str()) + "\n");

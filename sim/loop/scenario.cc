@@ -93,6 +93,12 @@ void Scenario::Validate() const {
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
     WithKeyPrefix("disturbances[" + std::to_string(i) + "]: ", [&] { disturbances[i].Validate(); });
   }
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    WithKeyPrefix("faults[" + std::to_string(i) + "]: ", [&] { faults[i].Validate(); });
+    if (controller.control_mode() == control::ControlMode::kJoint && faults[i].kind == "encoder_glitch") {
+      throw ConfigError("faults[" + std::to_string(i) + "].kind: encoder_glitch is of endpoint mode's coarse joint-2 encoder");
+    }
+  }
   // payloads taken up and put down in time order must leave a tip
   {
     std::vector<const Disturbance*> payloads;

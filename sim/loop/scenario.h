@@ -31,6 +31,9 @@
 //     - {type: impulse, time_s: 0.5, impulse_n_s: [0, 0.05], frame: tool}
 //     - {type: step, time_s: 0.5, force_n: [0, 5], frame: tool}
 //     - {type: sine, time_s: 0.5, amplitude_n: [0, 1], frequency_hz: 2, frame: world}
+//   faults:                       # sim/loop/fault_spec.h, docs/faults.md
+//     - {kind: frame_drop, start_s: 1.0, end_s: 1.05}
+//     - {kind: stuck_joint, start_s: 1.0, end_s: 1.2, joint: 1}
 //   metrics: {event_time_s: 0.5, settle_band_m: 0.00012, steady_window_s: [2.5, 3.0], ...}
 //   log: {decimate: 1}
 //
@@ -54,6 +57,7 @@
 #include "beamguide/guidance/beam_manipulator.h"
 #include "beamguide/guidance/path_program.h"
 #include "beamguide/sim/arm/arm_plant.h"
+#include "beamguide/sim/loop/fault_spec.h"
 #include "beamguide/sim/optics/camera_renderer.h"
 #include "beamguide/sim/optics/electrode_renderers.h"
 
@@ -195,6 +199,7 @@ struct Scenario {
   DetectorSetup detector;
   control::Controller::Params controller;
   std::vector<Disturbance> disturbances;
+  std::vector<FaultSpec> faults;
   MetricsParams metrics;
   LogParams log;
 
@@ -210,6 +215,7 @@ struct Scenario {
     v.Child("detector", detector);
     v.Child("controller", controller);
     v.List("disturbances", disturbances);
+    v.List("faults", faults);
     v.Child("metrics", metrics);
     v.Child("log", log);
   }
