@@ -8,6 +8,7 @@
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
 #include "beamguide/vision/adaptive_detector.h"
+#include "beamguide/vision/detector_registry.h"
 #include "beamguide/vision/detectors.h"
 
 namespace beamguide::vision {
@@ -115,9 +116,16 @@ const std::vector<std::pair<std::string, Builder>>& Registry() {
 
 }  // namespace
 
-std::vector<std::string> SpotDetectorNames() {
+std::vector<std::string> detail::BuiltInDetectorNames() {
   std::vector<std::string> names;
   for (const auto& entry : Registry()) names.push_back(entry.first);
+  return names;
+}
+
+// the built-ins, then the detectors plugins registered (vision/detector_registry.h)
+std::vector<std::string> SpotDetectorNames() {
+  std::vector<std::string> names = detail::BuiltInDetectorNames();
+  for (auto& name : RegisteredDetectorNames()) names.push_back(std::move(name));
   return names;
 }
 
@@ -126,8 +134,9 @@ std::unique_ptr<SpotDetector> MakeSpotDetector(const std::string& name, const YA
   for (const auto& entry : Registry()) {
     if (entry.first == name) return entry.second(name, config, camera);
   }
+  if (auto registered = MakeRegisteredDetector(name, config, camera)) return registered;
   std::string known;
-  for (const auto& entry : Registry()) known += (known.empty() ? "" : ", ") + entry.first;
+  for (const auto& n : SpotDetectorNames()) known += (known.empty() ? "" : ", ") + n;
   if (name == "psd" || name == "quad-cell") {
     throw ConfigError("detector '" + name + "' reads " + (name == "psd" ? "PSD" : "quad-cell") +
                       " electrode currents, not camera frames; camera detectors: " + known);

@@ -52,7 +52,8 @@ class SpotDetector {
   }
 };
 
-// Names accepted by MakeSpotDetector, in a stable order.
+// Names accepted by MakeSpotDetector, in a stable order: the built-ins, then
+// those loaded detector plugins registered (vision/plugin_loader.h).
 std::vector<std::string> SpotDetectorNames();
 
 // Builds the detector `name` from `config` (a map of its Params keys; a null or
