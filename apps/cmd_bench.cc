@@ -28,6 +28,7 @@
 #include "apps/plots.h"
 #include "apps/detector_names.h"
 #include "apps/option_checks.h"
+#include "apps/plugin_option.h"
 #include "apps/yaml_option.h"
 #include "apps/threads_option.h"
 #include "apps/sweep.h"
@@ -61,6 +62,7 @@ struct BenchArgs {
   bool skip_bad_frames = false;
   bool quiet = false;
   bool exact_crlb = false;
+  std::vector<std::string> detector_plugins;
 };
 
 // --detector-config: a map from detector names to maps of their keys.
@@ -120,6 +122,10 @@ int RunBenchCommand(const BenchArgs& args) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   if (!args.dataset.empty() && !args.synthetic.empty()) {
     throw ConfigError("bench: give --dataset or --synthetic, not both");
+  }
+  nlohmann::json plugins = nlohmann::json::array();
+  for (const auto& p : LoadDetectorPlugins(args.detector_plugins)) {
+    plugins.push_back({{"path", p.path}, {"detectors", p.detectors}});
   }
   // detectors
   std::vector<std::string> detectors;
@@ -196,6 +202,7 @@ int RunBenchCommand(const BenchArgs& args) {
                          {"wall_s", run_s},
                          {"frames_ready_s", load_s},
                          {"beamguide_version", BEAMGUIDE_VERSION}};
+  if (!plugins.empty()) meta["detector_plugins"] = plugins;
   nlohmann::json j = BenchJson(results, meta);
   std::string markdown = data::BenchTable(results, true);
   // frames without truth: agreement with the iso11146 centre, repeatability
@@ -235,8 +242,9 @@ const CommandRegistrar kBench(
       auto* dataset = sub.add_option("--dataset", args->dataset, "dataset folder, image folder/glob or video");
       sub.add_option("--synthetic", args->synthetic, "sweep scenario YAML rendered in memory (see record)")
           ->excludes(dataset);
-      sub.add_option("--detectors", args->detectors, "comma-separated detector names (" + DetectorNamesText() + "), or all")->capture_default_str();
+      sub.add_option("--detectors", args->detectors, "comma-separated detector names (" + DetectorNamesText() + ", those of --detector-plugin), or all")->capture_default_str();
       sub.add_option("--detector-config", args->detector_config, "detector name -> its keys: a YAML file or an inline map ('{cog: {window_half_px: 4}}')");
+      AddDetectorPluginOption(sub, args->detector_plugins);
       sub.add_option("--out", args->out, "output folder")->capture_default_str();
       sub.add_option("--threads", args->threads, "worker threads (default: all cores)");
       sub.add_option("--seed", args->seed, "seed of the synthetic sweep (default: the scenario's)");

@@ -17,10 +17,12 @@
 
 #include "apps/command.h"
 #include "apps/plots.h"
+#include "apps/plugin_option.h"
 #include "apps/slurm_jobs.h"
 #include "apps/threads_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/errors.h"
+#include "beamguide/common/shell_quote.h"
 #include "beamguide/sim/campaign/campaign_outputs.h"
 #include "beamguide/sim/campaign/campaign_runner.h"
 #include "beamguide/sim/campaign/run_list.h"
@@ -47,6 +49,7 @@ struct CampaignOptions {
   bool no_plots = false;
   bool quiet = false;
   cg::SlurmParams slurm;
+  std::vector<std::string> detector_plugins;  // absolute once loaded
 };
 
 std::string Seconds(double s) {
@@ -113,7 +116,8 @@ std::string WriteSlurmJob(const cg::Campaign& c, const CampaignOptions& o) {
   }
   PrepareOutputFolder(out + "/slurm", "Slurm task logs");
   WriteFileAtomic(out + "/runs.json", cg::RunListJson(c).dump(2) + "\n");
-  WriteFileAtomic(out + "/campaign.sbatch", cg::SbatchScript(c, o.slurm, tool, Absolute(o.campaign), out));
+  WriteFileAtomic(out + "/campaign.sbatch",
+                  cg::SbatchScript(c, o.slurm, tool, Absolute(o.campaign), out, o.detector_plugins));
   std::printf("wrote %s/campaign.sbatch: %zu runs in %d array tasks\n", out.c_str(), c.runs.size(),
               cg::TaskCount(c.runs.size(), o.slurm));
   std::printf("  the folder must be on a filesystem every node shares\n");
@@ -146,7 +150,9 @@ std::vector<std::pair<int, std::string>> FailedTasks(const cg::Campaign& c, cons
 // submit, follow the job until it leaves the queue, then collect
 int RunOnSlurm(const cg::Campaign& c, const CampaignOptions& o) {
   const std::string script = WriteSlurmJob(c, o);
-  const std::string collect = "beamguide campaign " + o.campaign + " --out " + Absolute(o.out) + " --collect";
+  std::string collect = "beamguide campaign " + o.campaign + " --out " + Absolute(o.out);
+  for (const std::string& p : o.detector_plugins) collect += " --detector-plugin " + ShellQuote(p);
+  collect += " --collect";
   if (o.no_submit) {
     std::printf("  submit:  sbatch %s\n  collect: %s\n", script.c_str(), collect.c_str());
     return 0;
@@ -185,6 +191,11 @@ int Run(CampaignOptions o) {
   if (!(o.poll_s > 0)) throw ConfigError("campaign: --slurm-poll must be > 0 seconds");
   o.slurm.Validate();
   const int jobs = ThreadsOption(o.jobs, "campaign --jobs");
+  // the scenarios name their detectors when the campaign loads; the worker
+  // threads share this process's plugins, Slurm tasks get the same paths
+  std::vector<std::string> plugin_paths;
+  for (const auto& p : LoadDetectorPlugins(o.detector_plugins)) plugin_paths.push_back(p.path);
+  o.detector_plugins = plugin_paths;
   const cg::Campaign c = cg::LoadCampaign(o.campaign);  // every key checked before anything runs
   PrepareOutputFolder(o.out, "campaign folder");
 
@@ -214,6 +225,7 @@ const CommandRegistrar kCampaign(
       auto o = std::make_shared<CampaignOptions>();
       app.add_option("campaign", o->campaign, "Campaign YAML file (docs/campaigns.md)")->required()->check(CLI::ExistingFile);
       app.add_option("--out", o->out, "Campaign folder to write")->required();
+      AddDetectorPluginOption(app, o->detector_plugins);
       app.add_option("--backend", o->backend, "local (worker threads here) or slurm (submit an sbatch job array, wait, collect)")
           ->capture_default_str();
       app.add_option("--jobs", o->jobs, "Worker threads (0: one per core)")->capture_default_str();

@@ -28,6 +28,7 @@
 #include "apps/command.h"
 #include "apps/detector_names.h"
 #include "apps/option_checks.h"
+#include "apps/plugin_option.h"
 #include "apps/yaml_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
@@ -60,6 +61,7 @@ struct ReplayArgs {
   bool exact_crlb = false;
   double fps = 0.0;             // > 0: frame k at k / fps
   double frame_period_s = 0.0;  // > 0: frame k at k * frame_period_s
+  std::vector<std::string> detector_plugins;
 };
 
 // Where each frame's time_s comes from: the source's own timestamps, or the
@@ -185,6 +187,8 @@ struct DetectorRecord {
   std::string Yaml() const {
     YAML::Node root(YAML::NodeType::Map);
     root["detector"] = name;
+    const std::string plugin = PluginOfDetector(name);
+    if (!plugin.empty()) root["plugin"] = plugin;
     root["keys"] = given_keys;
     root["keys_from_manifest"] = manifest_keys;
     if (resolved) {
@@ -205,6 +209,7 @@ struct DetectorRecord {
 
 int RunReplay(const ReplayArgs& args) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  LoadDetectorPlugins(args.detector_plugins);
   // source, camera, detector
   data::ReadOptions read;
   read.skip_bad_frames = args.skip_bad_frames;
@@ -363,9 +368,11 @@ const CommandRegistrar kReplay(
       auto args = std::make_shared<ReplayArgs>();
       sub.add_option("source", args->source, "dataset folder, image folder, glob ('dir/*.png') or video")
           ->required();
-      sub.add_option("--detector", args->detector, "detector name (" + DetectorNamesText() + ")")
+      sub.add_option("--detector", args->detector,
+                     "detector name (" + DetectorNamesText() + ", or one a --detector-plugin registers)")
           ->capture_default_str();
       sub.add_option("--detector-config", args->detector_config, "the detector's keys: a YAML file or an inline map ('{window_half_px: 4}')");
+      AddDetectorPluginOption(sub, args->detector_plugins);
       sub.add_option("--camera", args->camera, "YAML camera model (for sources without a manifest)");
       sub.add_option("--out", args->out,
                      "folder for detections.csv, stats.json and detector.yaml (default: CSV to stdout)");

@@ -11,6 +11,7 @@
 
 #include "apps/command.h"
 #include "apps/plots.h"
+#include "apps/plugin_option.h"
 #include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
@@ -34,6 +35,7 @@ struct RunOptions {
   int record_every = 1;
   bool no_plots = false;
   bool quiet = false;
+  std::vector<std::string> detector_plugins;
 };
 
 // A dataset writer for the run's camera frames, with the loop's state as extra columns.
@@ -67,6 +69,7 @@ void PrintMetric(const char* name, double value, const char* unit) {
 }
 
 int Run(const RunOptions& o) {
+  LoadDetectorPlugins(o.detector_plugins);  // before the scenario names its detector
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
   PrepareOutputFolder(o.out, "run folder");  // before the simulation, not after
   // a progress line on a terminal; in a log only the start and the end
@@ -125,6 +128,7 @@ const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its r
   app.add_option("scenario", o->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--out", o->out, "Run folder to write")->required();
   app.add_option("--set", o->overrides, "Override a scenario key: key.path=value (repeatable)");
+  AddDetectorPluginOption(app, o->detector_plugins);
   app.add_option("--record", o->record, "Also record every camera frame with its ground truth into this dataset folder");
   app.add_option("--record-format", o->record_format,
                  "Frame storage of --record: raw (frames.raw, fast) or png (one PNG per frame)")

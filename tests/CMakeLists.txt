@@ -28,6 +28,14 @@ add_test(NAME install.consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${BEAMGUIDE_PYTHON})
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
+# detector plugins: the test plugins through the tool, then the example built against the installed package
+add_test(NAME plugin.cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detector_plugin_cli_test.sh $<TARGET_FILE:beamguide>
+                 $<TARGET_FILE_DIR:test_good_plugin> ${PROJECT_SOURCE_DIR})
+add_test(NAME install.detector_plugin
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/detector_plugin_install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${BEAMGUIDE_PYTHON})
+set_tests_properties(install.detector_plugin PROPERTIES TIMEOUT 600)
 add_test(NAME self_contained.no_paths_outside COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/self_contained_test.sh ${PROJECT_SOURCE_DIR})
 # a real one-node Slurm started by tests/slurm_fixture.sh: needs root and the
 # Slurm and munge packages, skips otherwise; `ctest -LE slurm` leaves it out

@@ -1,5 +1,7 @@
 #include "beamguide/vision/detector_registry.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <mutex>
 #include <utility>
@@ -129,9 +131,16 @@ std::unique_ptr<SpotDetector> MakeRegisteredDetector(const std::string& name, co
   }
   if (!factory) return nullptr;
   const std::string who = "detector '" + name + "' (" + origin + ")";
+  // the built-ins' tracking-window key, which a scenario keeps when it switches
+  // detectors by name, is accepted and not passed on
+  YAML::Node given = config;
+  if (config && config.IsMap() && config["tracking_window_half_px"]) {
+    given = YAML::Clone(config);
+    given.remove("tracking_window_half_px");
+  }
   std::unique_ptr<SpotDetector> detector;
   try {
-    detector = factory(config, camera);
+    detector = factory(given, camera);
   } catch (const OutputError&) {
     throw;
   } catch (const ConfigError& e) {

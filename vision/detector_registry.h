@@ -25,7 +25,9 @@ void RegisterSpotDetector(const std::string& name, SpotDetectorFactory factory, 
 // The registered names, in registration order.
 std::vector<std::string> RegisteredDetectorNames();
 
-// The registered detector `name` built from `config` (nullptr: no such name).
+// The registered detector `name` built from `config` (nullptr: no such name),
+// less the built-ins' `tracking_window_half_px` (accepted and ignored, so a
+// scenario switches to a plugin's detector by name alone).
 // A ConfigError or InputError the factory throws gets the detector and its
 // origin in front; any other exception, or a null detector, becomes a
 // ConfigError saying so. The detector reports `name` as its name().

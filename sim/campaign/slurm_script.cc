@@ -45,15 +45,18 @@ std::pair<std::size_t, std::size_t> ChunkRange(std::size_t runs, int tasks, int 
 }
 
 std::string SbatchScript(const Campaign& c, const SlurmParams& p, const std::string& tool,
-                         const std::string& campaign_file, const std::string& out) {
+                         const std::string& campaign_file, const std::string& out,
+                         const std::vector<std::string>& detector_plugins) {
   const int tasks = TaskCount(c.runs.size(), p);
+  std::string plugins;
+  for (const std::string& path : detector_plugins) plugins += " --detector-plugin " + ShellQuote(path);
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Campaign " << c.spec.name << ": " << c.runs.size() << " runs in " << tasks
     << " array tasks, written by `beamguide campaign --backend slurm`.\n"
     << "# The campaign folder must be on a filesystem every node shares: each task\n"
     << "# writes its runs' folders there. Submit with `sbatch " << out << "/campaign.sbatch`;\n"
-    << "# afterwards `beamguide campaign " << campaign_file << " --out " << out << " --collect`\n"
+    << "# afterwards `beamguide campaign " << campaign_file << " --out " << out << plugins << " --collect`\n"
     << "# merges the results (and names the runs a failed task left missing).\n"
     << "#SBATCH --job-name=" << p.job_name << "\n"
     << "#SBATCH --array=0-" << tasks - 1;
@@ -66,6 +69,7 @@ std::string SbatchScript(const Campaign& c, const SlurmParams& p, const std::str
   s << "#SBATCH --output=" << out << "/slurm/task-%a.out\n"
     << "set -euo pipefail\n"
     << "exec " << ShellQuote(tool) << " campaign " << ShellQuote(campaign_file) << " --out " << ShellQuote(out)
+    << plugins
     << " --task \"$SLURM_ARRAY_TASK_ID\" --of " << tasks << " --jobs " << p.cpus_per_task
     << " --resume --no-plots --quiet\n";
   return s.str();

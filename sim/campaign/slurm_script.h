@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "beamguide/sim/campaign/run_list.h"
 
@@ -31,8 +32,10 @@ int TaskCount(std::size_t runs, const SlurmParams& params);
 // The runs [begin, end) of task `k` of `tasks`: contiguous chunks whose sizes differ by at most one.
 std::pair<std::size_t, std::size_t> ChunkRange(std::size_t runs, int tasks, int k);
 
-// The script; `tool`, `campaign_file` and `out` are written as given (pass absolute paths).
+// The script; `tool`, `campaign_file`, `out` and the `detector_plugins` each
+// task loads (--detector-plugin) are written as given (pass absolute paths).
 std::string SbatchScript(const Campaign& campaign, const SlurmParams& params, const std::string& tool,
-                         const std::string& campaign_file, const std::string& out);
+                         const std::string& campaign_file, const std::string& out,
+                         const std::vector<std::string>& detector_plugins = {});
 
 }  // namespace beamguide::sim::campaign

@@ -64,6 +64,9 @@ TEST(DetectorPlugin, RegistersItsDetectorsAfterTheBuiltInsAndDetects) {
   // 300 ADU above the median is not 350
   config["min_adu"] = 350.0;
   EXPECT_FALSE(MakeSpotDetector("test-peak", config, Camera())->Detect(frame).found());
+  // the built-ins' tracking-window key is not passed on (the plugin rejects unknown keys)
+  config["tracking_window_half_px"] = 12;
+  EXPECT_FALSE(MakeSpotDetector("test-peak", config, Camera())->Detect(frame).found());
   // the plugin's own InputError passes through
   EXPECT_EQ(MessageOf<InputError>([&] { detector->Detect(ImageFrame{}); }), "test-peak: bad frame");
 }

@@ -71,6 +71,16 @@ TEST(CampaignSlurm, ScriptNamesTheArrayTheChunksAndThePaths) {
   const std::string plain = SbatchScript(c, p, "bg", "c.yaml", "out");
   EXPECT_EQ(plain.find("--partition"), std::string::npos);
   EXPECT_NE(plain.find("#SBATCH --array=0-1\n"), std::string::npos) << plain;
+  EXPECT_EQ(plain.find("--detector-plugin"), std::string::npos) << plain;
+  // each task loads the campaign's detector plugins, and the collect hint names them
+  const std::string with = SbatchScript(c, p, "bg", "c.yaml", "out", {"/shared/libmine.so", "/shared/my lib.so"});
+  EXPECT_NE(with.find("exec 'bg' campaign 'c.yaml' --out 'out' --detector-plugin '/shared/libmine.so' "
+                      "--detector-plugin '/shared/my lib.so' --task"),
+            std::string::npos)
+      << with;
+  EXPECT_NE(with.find("--out out --detector-plugin '/shared/libmine.so' --detector-plugin '/shared/my lib.so' --collect`"),
+            std::string::npos)
+      << with;
 }
 
 int Cli(const std::string& args, const std::string& log) {
