@@ -38,7 +38,10 @@ expect 3 "beamguide: input error: detector plugin '$dir/libmine.so': no such fil
   "$tool" replay "$dir/ds" --detector-plugin "$dir/libmine.so" --detector mine
 expect 2 "is not a beamguide detector plugin: it does not define beamguide_detector_plugin_v1" \
   "$tool" bench --dataset "$dir/ds" --detector-plugin "$plugins/libtest_not_a_plugin.so" --detectors cog --out "$dir/b2"
-libm="$(ldconfig -p 2>/dev/null | awk '/libm\.so\.6 /{print $NF; exit}')"
+# a system library without the entry point (ldconfig may be outside PATH: /sbin)
+libm="$( (PATH="$PATH:/sbin:/usr/sbin" ldconfig -p 2>/dev/null || true) | awk '/libm\.so\.6 /{print $NF; exit}')"
+[ -n "$libm" ] || fail "no libm.so.6 found by ldconfig"
+libm="$(readlink -f "$libm")"  # messages name the canonical path
 if [ -n "$libm" ] && [ -f "$libm" ]; then
   expect 2 "detector plugin '$libm' is not a beamguide detector plugin" \
     "$tool" replay "$dir/ds" --detector-plugin "$libm" --detector cog
