@@ -81,13 +81,13 @@ struct Sensed {
 // The blocks of one run and the four stages of its tick.
 class ClosedLoop {
  public:
-  ClosedLoop(const Scenario& s, const RecordSink& record)
+  ClosedLoop(const Scenario& s, const RecordSink& record, std::unique_ptr<vision::SpotDetector> camera_detector)
       : s_(s),
         plant_(s.arm.plant),
         steps_per_tick_(static_cast<int>(std::lround(s.control_period_s / plant_.step_s()))),
         program_(BuildProgram(s, plant_.State())),
         manipulator_(s.guidance.manipulator),
-        sensor_(MakeSensorChain(s.sensor, s.detector, Rng(s.seed).Split("sensor"))),
+        sensor_(MakeSensorChain(s.sensor, s.detector, Rng(s.seed).Split("sensor"), std::move(camera_detector))),
         detector_geometry_(sensor_->geometry()),
         controller_(s.controller, s.NominalModel(), SensorModelOf(s.sensor)),
         events_(s.disturbances) {
@@ -270,10 +270,11 @@ class ClosedLoop {
 
 }  // namespace
 
-RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record) {
+RunResult RunScenario(const Scenario& s, const std::function<void(double)>& progress, const RecordSink& record,
+                      std::unique_ptr<vision::SpotDetector> camera_detector) {
   const auto wall_start = Clock::now();
   s.Validate();  // a scenario changed in code after loading is checked too
-  ClosedLoop loop(s, record);
+  ClosedLoop loop(s, record, std::move(camera_detector));
   RunResult result = loop.Run(progress);
   result.timing.wall_s = Seconds(wall_start, Clock::now());  // with the blocks' set-up
   return result;

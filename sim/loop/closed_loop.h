@@ -22,13 +22,15 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "beamguide/control/supervisor.h"
 #include "beamguide/sim/loop/scenario.h"
-#include "beamguide/vision/spot_measurement.h"
 #include "beamguide/sim/loop/sensor_chain.h"
+#include "beamguide/vision/spot_detector.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::sim {
 
@@ -90,7 +92,9 @@ using RecordSink =
 
 // Runs a scenario to its end. `progress(fraction)` is called now and then.
 // `record` (optional) receives every rendered camera frame with its truth.
+// `camera_detector` (optional, camera sensors only) measures the frames
+// instead of the detector the scenario names (MakeSensorChain).
 RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress = {},
-                      const RecordSink& record = {});
+                      const RecordSink& record = {}, std::unique_ptr<vision::SpotDetector> camera_detector = nullptr);
 
 }  // namespace beamguide::sim

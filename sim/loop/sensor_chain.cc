@@ -199,9 +199,13 @@ std::unique_ptr<vision::ElectrodeDetector> MakeElectrodeDetector(const SensorSet
 }  // namespace
 
 std::unique_ptr<SensorChain> MakeSensorChain(const SensorSetup& sensor, const DetectorSetup& detector,
-                                             const Rng& rng) {
+                                             const Rng& rng, std::unique_ptr<vision::SpotDetector> camera_detector) {
+  if (camera_detector && sensor.type != "camera") {
+    throw ConfigError("a camera detector (" + camera_detector->name() + ") needs sensor.type camera, not " + sensor.type);
+  }
   if (sensor.type == "camera") {
-    return std::make_unique<CameraChain>(sensor.camera, MakeCameraDetector(sensor, detector), rng);
+    if (!camera_detector) camera_detector = MakeCameraDetector(sensor, detector);
+    return std::make_unique<CameraChain>(sensor.camera, std::move(camera_detector), rng);
   }
   if (sensor.type == "psd") {
     return std::make_unique<ElectrodeChain<PsdRenderer>>(sensor.psd, MakeElectrodeDetector(sensor, detector), rng);

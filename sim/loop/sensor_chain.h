@@ -19,6 +19,7 @@
 #include "beamguide/sim/loop/scenario.h"
 #include "beamguide/sim/optics/beam_hit.h"
 #include "beamguide/vision/image_frame.h"
+#include "beamguide/vision/spot_detector.h"
 #include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::sim {
@@ -65,8 +66,11 @@ class SensorChain {
 };
 
 // Builds the chain of the sensor's type (camera, psd or quad-cell) with its
-// optics and its detector; `rng` is the sensor's own stream.
-std::unique_ptr<SensorChain> MakeSensorChain(const SensorSetup& sensor, const DetectorSetup& detector, const Rng& rng);
+// optics and its detector; `rng` is the sensor's own stream. `camera_detector`,
+// if given, is the camera's detector instead of the one `detector` names (one
+// made outside the factory, e.g. a Python function); it needs a camera sensor.
+std::unique_ptr<SensorChain> MakeSensorChain(const SensorSetup& sensor, const DetectorSetup& detector, const Rng& rng,
+                                             std::unique_ptr<vision::SpotDetector> camera_detector = nullptr);
 
 // Builds only the detector the chain would use: a ConfigError for an unknown
 // name or key, or a bad value, before anything runs.
