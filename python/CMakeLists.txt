@@ -13,14 +13,16 @@ endif()
 
 set(BEAMGUIDE_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/beamguide)
 pybind11_add_module(beamguide_python_core
-  src/module.cc src/convert.cc src/bind_vision.cc src/bind_sim.cc src/bind_data.cc src/bind_bench.cc)
+  src/module.cc src/convert.cc src/python_detector.cc src/bind_vision.cc src/bind_sim.cc src/bind_data.cc
+  src/bind_bench.cc)
 set_target_properties(beamguide_python_core PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${BEAMGUIDE_PYTHON_PACKAGE_DIR}
   # installed: lib/python3/dist-packages/beamguide/_core.so -> lib/
   INSTALL_RPATH "$ORIGIN/../../..")
 target_link_libraries(beamguide_python_core PRIVATE
-  beamguide_common beamguide_vision beamguide_sim_optics beamguide_sim_loop beamguide_data beamguide_warnings)
+  beamguide_common beamguide_vision beamguide_sim_optics beamguide_sim_loop beamguide_data beamguide_bench_kit
+  beamguide_warnings)
 
 # the pure-Python part of the package, copied beside _core at build time
 add_custom_command(TARGET beamguide_python_core POST_BUILD

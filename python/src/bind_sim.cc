@@ -2,12 +2,15 @@
 // closed loop; beamguide.run in __init__.py turns its output into numpy).
 #include <pybind11/stl.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
 
+#include "beamguide/common/atomic_file.h"
 #include "beamguide/common/config_reader.h"
+#include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
 #include "beamguide/sim/loop/closed_loop.h"
 #include "beamguide/sim/loop/run_folder.h"
@@ -17,6 +20,7 @@
 #include "beamguide/sim/optics/camera_renderer.h"
 #include "bindings.h"
 #include "convert.h"
+#include "python_detector.h"
 
 namespace beamguide::python {
 namespace {
@@ -50,15 +54,31 @@ py::tuple Render(double u_px, double v_px, const py::object& params, std::uint64
   return py::make_tuple(ArrayFromMat(r.frame.image), truth);
 }
 
+// With `detector` (a Python function), the loop's camera detector calls it on
+// each frame instead of the one the scenario names; the outputs name it
+// "python:<name>". With `out` the folder is checked before the run and
+// written after it: a run that fails leaves what was there untouched.
 py::dict RunScenario(const std::string& path, const std::vector<std::string>& overrides,
-                     const std::optional<std::string>& out) {
-  const sim::Scenario scenario = sim::LoadScenario(path, overrides);
+                     const std::optional<std::string>& out, const py::object& detector, const std::string& name) {
+  sim::Scenario scenario = sim::LoadScenario(path, overrides);
+  std::unique_ptr<vision::SpotDetector> camera_detector;
+  if (!detector.is_none()) {
+    if (scenario.sensor.type != "camera") {
+      throw ConfigError(scenario.source + ": a Python detector needs sensor.type camera, not " + scenario.sensor.type);
+    }
+    camera_detector = std::make_unique<PythonSpotDetector>(detector, name, vision::CameraModel(scenario.sensor.camera.camera));
+  }
+  if (out) PrepareOutputFolder(*out, "run folder");
   sim::RunResult result;
   sim::RunMetrics metrics;
   std::string metrics_json, timeseries, events;
   {
     py::gil_scoped_release release;
-    result = sim::RunScenario(scenario);
+    result = sim::RunScenario(scenario, {}, {}, std::move(camera_detector));
+    if (!detector.is_none()) {  // what ran, for metrics.json and config.yaml
+      scenario.detector.name = "python:" + name;
+      scenario.detector.params = YAML::Node(YAML::NodeType::Map);
+    }
     metrics = sim::ComputeMetrics(scenario, result);
     metrics_json = sim::MetricsJson(scenario, result, metrics);
     timeseries = sim::TimeSeriesCsv(result);  // columns: sim/loop/timeseries.h
@@ -81,7 +101,8 @@ void BindSim(py::module_& m) {
         "Renders one camera frame with the spot centred at (u_px, v_px) (moving to (end_u_px, end_v_px) over\n"
         "the exposure, if given). params: the camera renderer's keys (sim/optics/camera_renderer.h) as a dict.\n"
         "Returns (image as uint16 array, truth dict). Same seed and index, same bytes.");
-  m.def("_run_scenario", &RunScenario, py::arg("path"), py::arg("overrides"), py::arg("out") = py::none());
+  m.def("_run_scenario", &RunScenario, py::arg("path"), py::arg("overrides"), py::arg("out") = py::none(),
+        py::arg("detector") = py::none(), py::arg("name") = "");
   m.def("_timeseries_columns", [] {
     std::vector<std::tuple<std::string, std::string, std::string, bool>> out;
     for (const auto& c : sim::TimeSeriesColumns()) out.emplace_back(c.name, c.unit, c.description, c.numeric);
