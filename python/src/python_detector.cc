@@ -76,7 +76,8 @@ vision::SpotMeasurement CallDetector(const py::object& fn, const cv::Mat& image,
   try {
     result = fn(view);
   } catch (py::error_already_set& e) {
-    throw DetectorCallError(where + ": " + e.what(), std::move(e));
+    std::string message = where + ": " + e.what();  // before e is moved from
+    throw DetectorCallError(message, std::move(e));
   }
   try {
     return Answer(result, where);
