@@ -95,7 +95,7 @@ int Run(const RunOptions& o) {
     };
   }
   // Ctrl-C or SIGTERM ends the simulation early; what ran is written below
-  const sim::RunResult result = sim::RunScenario(scenario, progress, record, &StopOnInterruptSignals());
+  const sim::RunResult result = sim::RunScenario(scenario, progress, record, nullptr, &StopOnInterruptSignals());
   const double stopped_s = result.timing.simulated_s;
   if (recorder) {
     // an interrupted run's dataset stays complete: false, and says where it stopped

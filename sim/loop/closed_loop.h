@@ -23,13 +23,15 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "beamguide/control/supervisor.h"
 #include "beamguide/sim/loop/scenario.h"
-#include "beamguide/vision/spot_measurement.h"
 #include "beamguide/sim/loop/sensor_chain.h"
+#include "beamguide/vision/spot_detector.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::sim {
 
@@ -98,9 +100,12 @@ using RecordSink =
 
 // Runs a scenario to its end. `progress(fraction)` is called now and then.
 // `record` (optional) receives every rendered camera frame with its truth.
+// `camera_detector` (optional, camera sensors only) measures the frames
+// instead of the detector the scenario names (MakeSensorChain).
 // `interrupt` (optional), read once per control tick, stops the run early
 // when it becomes true (a signal handler may set it): what ran is returned.
 RunResult RunScenario(const Scenario& scenario, const std::function<void(double)>& progress = {},
-                      const RecordSink& record = {}, const std::atomic<bool>* interrupt = nullptr);
+                      const RecordSink& record = {}, std::unique_ptr<vision::SpotDetector> camera_detector = nullptr,
+                      const std::atomic<bool>* interrupt = nullptr);
 
 }  // namespace beamguide::sim

@@ -26,7 +26,7 @@ TEST(Interrupt, TheRunStopsAtTheFlagAndKeepsWhatRan) {
       stop = true;
       raised_at_s = f * s.duration_s;
     }
-  }, {}, &stop);
+  }, {}, nullptr, &stop);
   ASSERT_TRUE(r.interrupted);
   ASSERT_GT(raised_at_s, 1.1);
   // the tick after the one that raised it does not run
@@ -54,7 +54,7 @@ TEST(Interrupt, TheRunStopsAtTheFlagAndKeepsWhatRan) {
 TEST(Interrupt, AFlagThatStaysDownChangesNothing) {
   const Scenario s = LoadScenario(std::string(BEAMGUIDE_SCENARIOS) + "/impulse_endpoint.yaml", {"duration_s=0.8"});
   std::atomic<bool> stop{false};
-  const RunResult with = RunScenario(s, {}, {}, &stop);
+  const RunResult with = RunScenario(s, {}, {}, nullptr, &stop);
   const RunResult without = RunScenario(s);
   EXPECT_FALSE(with.interrupted);
   ASSERT_EQ(with.samples.size(), without.samples.size());
