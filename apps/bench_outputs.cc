@@ -63,4 +63,54 @@ void WriteBenchFolder(const std::filesystem::path& out, const std::vector<data::
   WriteFileAtomic((out / "timings.csv").string(), timings);
 }
 
+namespace {
+
+nlohmann::json AgreementJson(const std::vector<data::AgreementResult>& rows, const std::string& reference) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : rows) {
+    list.push_back({{"detector", r.detector},
+                    {"frames", r.frames},
+                    {"detection_rate", r.detection_rate},
+                    {"compared", r.compared},
+                    {"median_distance_px", JsonNumber(r.median_distance_px)},
+                    {"max_distance_px", JsonNumber(r.max_distance_px)},
+                    {"median_distance_d4sigma", JsonNumber(r.median_distance_d4sigma)},
+                    {"max_distance_d4sigma", JsonNumber(r.max_distance_d4sigma)},
+                    {"repeatable", r.external ? nlohmann::json() : nlohmann::json(r.repeatable)},
+                    {"external", r.external},
+                    {"repeat_max_diff_px", JsonNumber(r.repeat_max_diff_px)},
+                    {"us_per_frame", JsonNumber(r.us_per_frame)},
+                    {"us_per_frame_median", JsonNumber(r.us_per_frame_median)}});
+  }
+  return {{"reference", reference}, {"results", list}};
+}
+
+// agreement_frames.csv: each detector's distance to the reference on every frame.
+std::string AgreementFramesCsv(const std::vector<data::AgreementResult>& rows,
+                               const std::vector<data::FrameRecord>& frames) {
+  std::string csv = "detector,frame,file,distance_px,distance_d4sigma\n";
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.distance_px.size(); ++i) {
+      csv += CsvCell(r.detector) + "," + std::to_string(frames[i].frame.index) + "," + CsvCell(frames[i].file) + "," +
+             (std::isnan(r.distance_px[i]) ? "" : data::FormatDouble(r.distance_px[i])) + "," +
+             (std::isnan(r.distance_d4sigma[i]) ? "" : data::FormatDouble(r.distance_d4sigma[i])) + "\n";
+    }
+  }
+  return csv;
+}
+
+}  // namespace
+
+nlohmann::json WriteAgreementFiles(const std::filesystem::path& out, const std::vector<data::AgreementResult>& rows,
+                                   const std::vector<data::FrameRecord>& frames, const std::string& reference,
+                                   const std::string& source, std::string& table) {
+  table = data::AgreementTable(rows, true);
+  WriteFileAtomic((out / "agreement.md").string(), "# beamguide " + source + ", without truth\n\nDistances to the " +
+                                                       reference + " centre, in px and over its D4sigma diameter.\n\n" +
+                                                       table);
+  WriteFileAtomic((out / "agreement.csv").string(), data::AgreementTable(rows, false));
+  WriteFileAtomic((out / "agreement_frames.csv").string(), AgreementFramesCsv(rows, frames));
+  return AgreementJson(rows, reference);
+}
+
 }  // namespace beamguide::apps

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "beamguide/data/bench_agreement.h"
 #include "beamguide/data/bench_runner.h"
 
 namespace beamguide::apps {
@@ -23,6 +24,13 @@ nlohmann::json BenchJson(const std::vector<data::BenchResult>& results, const nl
 // errors.csv and timings.csv into `out` (created), each atomically.
 void WriteBenchFolder(const std::filesystem::path& out, const std::vector<data::BenchResult>& results,
                       const std::string& title, const std::string& markdown, const nlohmann::json& json);
+
+// Frames without truth: agreement.md / .csv / _frames.csv in `out` (each
+// detector's distance to the reference centre, data/bench_agreement.h).
+// Returns bench.json's "without_truth" object; `table` gets the Markdown table.
+nlohmann::json WriteAgreementFiles(const std::filesystem::path& out, const std::vector<data::AgreementResult>& rows,
+                                   const std::vector<data::FrameRecord>& frames, const std::string& reference,
+                                   const std::string& source, std::string& table);
 
 // Creates `out` (InputError naming it if that fails).
 void CreateOutputFolder(const std::filesystem::path& out);

@@ -81,39 +81,6 @@ YAML::Node DetectorConfigOption(const std::string& value) {
   return config;
 }
 
-nlohmann::json AgreementJson(const std::vector<data::AgreementResult>& rows, const std::string& reference) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& r : rows) {
-    list.push_back({{"detector", r.detector},
-                    {"frames", r.frames},
-                    {"detection_rate", r.detection_rate},
-                    {"compared", r.compared},
-                    {"median_distance_px", JsonNumber(r.median_distance_px)},
-                    {"max_distance_px", JsonNumber(r.max_distance_px)},
-                    {"median_distance_d4sigma", JsonNumber(r.median_distance_d4sigma)},
-                    {"max_distance_d4sigma", JsonNumber(r.max_distance_d4sigma)},
-                    {"repeatable", r.repeatable},
-                    {"repeat_max_diff_px", JsonNumber(r.repeat_max_diff_px)},
-                    {"us_per_frame", r.us_per_frame},
-                    {"us_per_frame_median", r.us_per_frame_median}});
-  }
-  return {{"reference", reference}, {"results", list}};
-}
-
-// agreement_frames.csv: each detector's distance to the reference on every frame.
-std::string AgreementFramesCsv(const std::vector<data::AgreementResult>& rows,
-                               const std::vector<data::FrameRecord>& frames) {
-  std::string csv = "detector,frame,file,distance_px,distance_d4sigma\n";
-  for (const auto& r : rows) {
-    for (std::size_t i = 0; i < r.distance_px.size(); ++i) {
-      csv += CsvCell(r.detector) + "," + std::to_string(frames[i].frame.index) + "," + CsvCell(frames[i].file) + "," +
-             (std::isnan(r.distance_px[i]) ? "" : data::FormatDouble(r.distance_px[i])) + "," +
-             (std::isnan(r.distance_d4sigma[i]) ? "" : data::FormatDouble(r.distance_d4sigma[i])) + "\n";
-    }
-  }
-  return csv;
-}
-
 bool AnyTruth(const std::vector<data::FrameRecord>& frames) {
   return std::any_of(frames.begin(), frames.end(), [](const data::FrameRecord& f) { return f.has_truth; });
 }
@@ -212,13 +179,8 @@ int RunBenchCommand(const BenchArgs& args) {
     agree.threads = threads;
     agree.detector_config = opt.detector_config;
     const auto rows = data::RunAgreement(manifest, frames, agree);
-    const std::string table = data::AgreementTable(rows, true);
-    WriteFileAtomic((out / "agreement.md").string(), "# beamguide bench without truth: " + source +
-                                                         "\n\nDistances to the " + agree.reference +
-                                                         " centre, in px and over its D4sigma diameter.\n\n" + table);
-    WriteFileAtomic((out / "agreement.csv").string(), data::AgreementTable(rows, false));
-    WriteFileAtomic((out / "agreement_frames.csv").string(), AgreementFramesCsv(rows, frames));
-    j["without_truth"] = AgreementJson(rows, agree.reference);
+    std::string table;
+    j["without_truth"] = WriteAgreementFiles(out, rows, frames, agree.reference, "bench " + source, table);
     markdown += "\nWithout truth: distance to the " + agree.reference + " centre (px, and / its D4sigma), " +
                 "repeatability (each frame twice, fresh detectors)\n\n" + table;
   }

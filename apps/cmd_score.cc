@@ -96,9 +96,23 @@ int RunScore(const ScoreArgs& args) {
 
   const bool truth = std::any_of(frames.begin(), frames.end(), [](const data::FrameRecord& f) { return f.has_truth; });
   std::string notes = "Rows of " + args.detections + " matched by " + detections.key + "; " + missing + ".\n";
-  if (!truth) notes += "The dataset has no truth: only detection rates (found / frames).\n";
+  if (!truth) notes += "The dataset has no truth: the bench rows give detection rates; the agreement table below "
+                       "compares every centre with the iso11146 detector's.\n";
   notes += "us_per_frame is empty for " + args.name + ": its detections were not timed here.\n";
-  const std::string markdown = notes + "\n" + data::BenchTable(results, true);
+  std::string markdown = notes + "\n" + data::BenchTable(results, true);
+  nlohmann::json without_truth;
+  if (!truth) {  // agreement with the ISO 11146 centre on the same frames, the external detector first
+    data::AgreementOptions agree;
+    agree.detectors = compare;
+    agree.external = {{args.name, detections.answers}};
+    agree.threads = threads;
+    const auto rows = data::RunAgreement(manifest, frames, agree);
+    std::string table;
+    CreateOutputFolder(args.out);
+    without_truth = WriteAgreementFiles(args.out, rows, frames, agree.reference, "score " + source, table);
+    markdown += "\nWithout truth: distance to the " + agree.reference + " centre (px, and / its D4sigma); "
+                "repeatability (each frame twice, fresh detectors; '-': not run here)\n\n" + table;
+  }
   nlohmann::json meta = {{"source", source},
                          {"detections_file", args.detections},
                          {"external_detector", args.name},
@@ -111,14 +125,15 @@ int RunScore(const ScoreArgs& args) {
                          {"frames", frames.size()},
                          {"beamguide_version", BEAMGUIDE_VERSION}};
   meta["detectors"].insert(meta["detectors"].begin(), args.name);
-  const nlohmann::json j = BenchJson(results, meta);
+  nlohmann::json j = BenchJson(results, meta);
+  if (!truth) j["without_truth"] = without_truth;
   const fs::path out(args.out);
   WriteBenchFolder(out, results, "beamguide score: " + args.detections + " on " + source, markdown, j);
   if (!args.no_plots) RunShareScript("plot_bench.py", ShellQuote(out.string()) + " 1>&2");
   if (args.json) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cout << "score: " << missing << "\n" << data::BenchTable(results, true) << "\nscore: results in "
+    std::cout << "score: " << missing << "\n" << markdown.substr(notes.size() + 1) << "\nscore: results in "
               << out.string() << "\n";
   }
   return 0;

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "beamguide/common/errors.h"
 #include "beamguide/common/task_pool.h"
 #include "beamguide/data/bench_runner.h"
 #include "beamguide/data/csv.h"
@@ -107,7 +108,7 @@ AgreementResult Summarise(const std::string& name, const Pass& pass, const Pass&
   double total_us = 0.0;
   for (double us : pass.us) total_us += us;
   r.us_per_frame = r.frames ? total_us / static_cast<double>(r.frames) : 0.0;
-  r.us_per_frame_median = pass.us.empty() ? 0.0 : Median(pass.us);
+  r.us_per_frame_median = pass.us.empty() ? AgreementResult::kNaN : Median(pass.us);
   return r;
 }
 
@@ -129,6 +130,19 @@ std::vector<AgreementResult> RunAgreement(const DatasetManifest& manifest, const
   const Pass& reference =
       passes[static_cast<std::size_t>(std::find(names.begin(), names.end(), options.reference) - names.begin())];
   std::vector<AgreementResult> results;
+  for (const ExternalAnswers& e : options.external) {
+    if (e.answers.size() != frames.size()) {
+      throw InputError(e.name + ": " + std::to_string(e.answers.size()) + " answers for " +
+                       std::to_string(frames.size()) + " frames");
+    }
+    Pass pass;
+    pass.measurements = e.answers;
+    AgreementResult r = Summarise(e.name, pass, reference);
+    r.external = true;
+    r.us_per_frame = r.us_per_frame_median = AgreementResult::kNaN;
+    r.repeat_max_diff_px = AgreementResult::kNaN;
+    results.push_back(std::move(r));
+  }
   for (std::size_t i = 0; i < options.detectors.size(); ++i) results.push_back(Summarise(names[i], passes[i], reference));
   return results;
 }
@@ -143,7 +157,7 @@ std::string AgreementTable(const std::vector<AgreementResult>& results, bool mar
   for (const auto& r : results) {
     table.Row({r.detector, std::to_string(r.frames), num(r.detection_rate, 4), std::to_string(r.compared),
          num(r.median_distance_px, 3), num(r.max_distance_px, 3), num(r.median_distance_d4sigma, 3),
-         num(r.max_distance_d4sigma, 3), r.repeatable ? "yes" : "no", num(r.repeat_max_diff_px, 3),
+         num(r.max_distance_d4sigma, 3), r.external ? table.Missing() : r.repeatable ? "yes" : "no", num(r.repeat_max_diff_px, 3),
          num(r.us_per_frame, 3), num(r.us_per_frame_median, 3)});
   }
   return table.str();

@@ -25,11 +25,19 @@
 
 #include "beamguide/data/dataset.h"
 #include "beamguide/data/frame_source.h"
+#include "beamguide/vision/spot_measurement.h"
 
 namespace beamguide::data {
 
+// Detections made elsewhere (`beamguide score`), one per frame in frame order.
+struct ExternalAnswers {
+  std::string name;
+  std::vector<vision::SpotMeasurement> answers;
+};
+
 struct AgreementOptions {
   std::vector<std::string> detectors;
+  std::vector<ExternalAnswers> external;  // rows before the detectors' (not timed, not repeated here)
   std::string reference = "iso11146";
   YAML::Node detector_config;  // optional map: detector name -> map of its keys
   int threads = 2;
@@ -45,6 +53,7 @@ struct AgreementResult {
   double max_distance_px = kNaN;
   double median_distance_d4sigma = kNaN;  // the same over the reference's D4sigma diameter
   double max_distance_d4sigma = kNaN;
+  bool external = false;           // made elsewhere: no repeatability, no timing here
   bool repeatable = true;          // every frame's two fresh detections identical
   double repeat_max_diff_px = 0.0;
   double us_per_frame = 0.0;       // mean Detect() time in the in-order pass
@@ -53,7 +62,8 @@ struct AgreementResult {
   std::vector<double> distance_px, distance_d4sigma;
 };
 
-// Runs every detector (and the reference) in parallel. Throws ConfigError for an
+// Runs every detector (and the reference) in parallel; the external answers
+// are compared with the same reference. Throws ConfigError for an
 // unknown detector or key.
 std::vector<AgreementResult> RunAgreement(const DatasetManifest& manifest, const std::vector<FrameRecord>& frames,
                                           const AgreementOptions& options);

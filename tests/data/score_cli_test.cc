@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <map>
 #include <sstream>
 
 #include "tests/data/cli_run.h"
@@ -93,6 +94,40 @@ TEST(Score, AReplaysDetectionsScoreAsBenchScoresTheDetector) {
   EXPECT_TRUE(j["results"][0]["us_per_frame"].is_null());
   EXPECT_EQ(j["results"][0]["detector"], "mine");
   EXPECT_NE(s.out.find("every one of the 20 frames has a row"), std::string::npos) << s.out;
+}
+
+// a dataset without truth (real camera frames): the external detector's
+// centres are compared with the iso11146 detector's like a built-in's, and
+// cog's own detections, scored as "mine", agree exactly as cog does
+TEST(Score, WithoutTruthTheAgreementTableHasTheExternalDetector) {
+  const std::string dir = FreshDir("score_no_truth_" + std::to_string(::getpid()));
+  const std::string frames = std::string("'") + BEAMGUIDE_SAMPLES_DIR + "/realdata/fokuspokus-real1'";
+  const Result rep = Cli("replay " + frames + " --detector cog --quiet --out '" + dir + "/rep'");
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  const Result s = Cli("score " + frames + " '" + dir + "/rep/detections.csv' --name mine --compare cog --no-plots "
+                       "--quiet --out '" + dir + "/score'");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NE(s.out.find("Without truth: distance to the iso11146 centre"), std::string::npos) << s.out;
+  // agreement.csv: mine's row is cog's from detection_rate to max_distance_d4sigma
+  std::map<std::string, std::vector<std::string>> rows;
+  std::stringstream in(ReadText(dir + "/score/agreement.csv"));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    for (std::string c; std::getline(cs, c, ',');) cells.push_back(c);
+    if (!cells.empty()) rows[cells[0]] = cells;
+  }
+  ASSERT_EQ(rows.count("mine"), 1u);
+  ASSERT_EQ(rows.count("cog"), 1u);
+  ASSERT_GE(rows["mine"].size(), 9u);
+  for (std::size_t k = 1; k <= 7; ++k) EXPECT_EQ(rows["mine"][k], rows["cog"][k]) << "column " << k;
+  EXPECT_GT(std::stod(rows["mine"][3]), 0.0);  // frames compared with the reference
+  EXPECT_EQ(rows["mine"][8], "");    // repeatability: not run here (empty in CSV)
+  EXPECT_EQ(rows["cog"][8], "yes");
+  const auto j = nlohmann::json::parse(ReadText(dir + "/score/bench.json"));
+  EXPECT_EQ(j["without_truth"]["results"][0]["detector"], "mine");
+  EXPECT_TRUE(j["without_truth"]["results"][0]["external"].get<bool>());
+  EXPECT_TRUE(j["without_truth"]["results"][0]["us_per_frame"].is_null());
 }
 
 TEST(Score, AFrameWithoutARowCountsAsNotFoundAndIsStated) {
