@@ -1,7 +1,7 @@
 # The beamguide command-line tool. Every apps/cmd_*.cc is one subcommand that
 # registers itself (apps/command.h); they are compiled into the executable.
 file(GLOB BEAMGUIDE_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
-add_executable(beamguide main.cc plots.cc plot_queue.cc bench_outputs.cc benchmark_preset.cc slurm_jobs.cc ${BEAMGUIDE_COMMAND_SOURCES})
+add_executable(beamguide main.cc plots.cc plot_queue.cc animation.cc bench_outputs.cc benchmark_preset.cc slurm_jobs.cc ${BEAMGUIDE_COMMAND_SOURCES})
 # the interpreter that draws the plots (Debian's python3 with matplotlib)
 target_compile_definitions(beamguide PRIVATE BEAMGUIDE_PYTHON="${BEAMGUIDE_PYTHON}")
 target_include_directories(beamguide PRIVATE ${PROJECT_SOURCE_DIR})

@@ -11,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "apps/animation.h"
 #include "apps/command.h"
 #include "apps/plot_queue.h"
 #include "apps/threads_option.h"
@@ -26,7 +27,11 @@ struct PaperOptions {
   std::string scenarios = SharePath("scenarios");
   int threads = 0;
   bool no_plots = false;
+  bool animate = false;
 };
+
+// the run --animate films: the impulse under endpoint control (Figs. 5-6)
+constexpr const char* kAnimatedRun = "impulse_endpoint";
 
 int RunPaperCommand(const PaperOptions& o) {
   const int threads = ThreadsOption(o.threads, "paper");
@@ -40,7 +45,10 @@ int RunPaperCommand(const PaperOptions& o) {
   PlotQueue plots;
   sim::PaperRunDone plot_run;
   if (!o.no_plots) {
-    plot_run = [&plots](const sim::PaperRun&, const std::string& folder) { plots.Add("plot_run.py", folder); };
+    plot_run = [&plots, &o](const sim::PaperRun& run, const std::string& folder) {
+      plots.Add("plot_run.py", folder);
+      if (o.animate && run.key == kAnimatedRun) plots.Add("animate_run.py", folder);  // animation.mp4
+    };
   }
   sim::RunPaper(runs, o.out, threads, plot_run);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -61,8 +69,14 @@ int RunPaperCommand(const PaperOptions& o) {
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("paper: figures drawn, %.1f s in all\n", total);
   }
+  int rc = 0;
+  if (o.animate && o.no_plots) {
+    const std::string folder = o.out + "/" + kAnimatedRun;
+    rc = Animate(folder, folder + "/animation.mp4", AnimationOptions{});
+  }
+  if (o.animate) std::printf("animation: %s/%s/animation.mp4\n", o.out.c_str(), kAnimatedRun);
   std::printf("report: %s/report.md\nsummary: %s/summary.json\n", o.out.c_str(), o.out.c_str());
-  return 0;
+  return rc;
 }
 
 const CommandRegistrar kPaper("paper", "Reproduce the paper's experiments (section 4) and write a report",
@@ -72,6 +86,8 @@ const CommandRegistrar kPaper("paper", "Reproduce the paper's experiments (secti
                                 app.add_option("--scenarios", o->scenarios, "Folder of the paper scenarios");
                                 app.add_option("--threads", o->threads, "Runs in parallel (default: all cores)");
                                 app.add_flag("--no-plots", o->no_plots, "Skip the PNG figures");
+                                app.add_flag("--animate", o->animate,
+                                             "Also film the impulse run: impulse_endpoint/animation.mp4");
                                 return [o]() { return RunPaperCommand(*o); };
                               });
 

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 
+#include "apps/animation.h"
 #include "apps/command.h"
 #include "apps/plots.h"
 #include "beamguide/common/atomic_file.h"
@@ -33,6 +34,7 @@ struct RunOptions {
   std::string record_format = "raw";
   int record_every = 1;
   bool no_plots = false;
+  bool animate = false;
   bool quiet = false;
 };
 
@@ -68,6 +70,9 @@ void PrintMetric(const char* name, double value, const char* unit) {
 
 int Run(const RunOptions& o) {
   const sim::Scenario scenario = sim::LoadScenario(o.scenario, o.overrides);
+  if (o.animate && !ShareScriptAvailable("animate_run.py")) {
+    throw ConfigError("--animate needs a python with matplotlib (BEAMGUIDE_PYTHON) and the share scripts");
+  }
   PrepareOutputFolder(o.out, "run folder");  // before the simulation, not after
   // a progress line on a terminal; in a log only the start and the end
   const bool tty = isatty(fileno(stderr));
@@ -96,6 +101,12 @@ int Run(const RunOptions& o) {
   const sim::RunMetrics m = sim::ComputeMetrics(scenario, result);
   sim::WriteRunFolder(o.out, scenario, result, m);
   if (!o.no_plots) PlotRunFolder(o.out);
+  int animate_rc = 0;
+  if (o.animate) {
+    AnimationOptions a;
+    a.dataset = o.record;  // the recorded frames, when there are some, in the detector inset
+    animate_rc = Animate(o.out, o.out + "/animation.mp4", a);
+  }
   std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller.mode.c_str(),
               scenario.sensor.type.c_str(), scenario.detector_name().c_str());
   PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");
@@ -117,7 +128,7 @@ int Run(const RunOptions& o) {
   }
   PrintMetric("real-time factor", m.realtime_factor, "x");
   std::printf("run folder: %s\n", o.out.c_str());
-  return 0;
+  return animate_rc;
 }
 
 const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its run folder", [](CLI::App& app) {
@@ -132,6 +143,8 @@ const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its r
   app.add_option("--record-every", o->record_every, "Record only every N-th camera frame (the first, N+1-th, ...)")
       ->capture_default_str();
   app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots");
+  app.add_flag("--animate", o->animate,
+               "Also make animation.mp4 in the run folder (beamguide animate; with --record its frames are shown)");
   app.add_flag("--quiet", o->quiet, "No progress line");
   return [o]() { return Run(*o); };
 });

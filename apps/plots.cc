@@ -1,5 +1,7 @@
 #include "apps/plots.h"
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -16,7 +18,7 @@ std::string PythonInterpreter() {
   return BEAMGUIDE_PYTHON;
 }
 
-bool RunShareScript(const std::string& script, const std::string& quoted_args) {
+int ShareScriptExitCode(const std::string& script, const std::string& quoted_args) {
   const std::string python = PythonInterpreter();
   const std::string share = ShareDir();
   const std::string path = share + "/scripts/" + script;
@@ -24,14 +26,22 @@ bool RunShareScript(const std::string& script, const std::string& quoted_args) {
   if (python.empty() || share.empty() || !fs::exists(path, ec)) {
     std::cerr << "beamguide: warning: plots skipped (no python with matplotlib, or "
               << (share.empty() ? std::string("no share/beamguide folder") : path + " missing") << ")\n";
-    return false;
+    return 127;
   }
   const std::string cmd = ShellQuote(python) + " " + ShellQuote(path) + " " + quoted_args;
-  if (std::system(cmd.c_str()) != 0) {
-    std::cerr << "beamguide: warning: " << script << " failed\n";
-    return false;
-  }
-  return true;
+  const int status = std::system(cmd.c_str());
+  return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+bool RunShareScript(const std::string& script, const std::string& quoted_args) {
+  const int rc = ShareScriptExitCode(script, quoted_args);
+  if (rc != 0 && rc != 127) std::cerr << "beamguide: warning: " << script << " failed\n";
+  return rc == 0;
+}
+
+bool ShareScriptAvailable(const std::string& script) {
+  std::error_code ec;
+  return !PythonInterpreter().empty() && !ShareDir().empty() && fs::exists(ShareDir() + "/scripts/" + script, ec);
 }
 
 bool PlotFolder(const std::string& script, const std::string& dir) { return RunShareScript(script, ShellQuote(dir)); }

@@ -16,6 +16,13 @@ std::string PythonInterpreter();
 // when the interpreter or the script is missing or the script fails.
 bool RunShareScript(const std::string& script, const std::string& quoted_args);
 
+// The same, returning the script's exit code (127, after the warning, when
+// the interpreter or the script is missing; 1 when it did not exit normally).
+int ShareScriptExitCode(const std::string& script, const std::string& quoted_args);
+
+// True when the interpreter and share/beamguide/scripts/<script> are there.
+bool ShareScriptAvailable(const std::string& script);
+
 // Runs scripts/<script> on the folder `dir` (e.g. plot_frf.py, plot_paper.py).
 bool PlotFolder(const std::string& script, const std::string& dir);
 
