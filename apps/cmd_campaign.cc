@@ -101,6 +101,7 @@ int Finish(const cg::Campaign& c, const std::vector<cg::RunRecord>& records, con
   cg::WriteCampaignTables(c, records, o.out);
   if (!o.no_plots) PlotFolder("plot_campaign.py", o.out);
   WriteFileAtomic(o.out + "/report.md", cg::ReportMarkdown(c, records, Figures(o.out)));
+  const bool html = !o.no_plots && PlotFolder("html_report.py", o.out);  // report.html, the table sortable
   std::size_t ok = 0, failed = 0, missing = 0;
   for (const cg::RunRecord& r : records) {
     ok += r.status == "ok";
@@ -110,7 +111,8 @@ int Finish(const cg::Campaign& c, const std::vector<cg::RunRecord>& records, con
   std::printf("campaign %s: %zu runs, %zu ok, %zu failed, %zu missing\n", c.spec.name.c_str(), records.size(), ok,
               failed, missing);
   if (missing > 0) std::printf("  missing runs: rerun with --resume (or gather again after the array tasks end)\n");
-  std::printf("campaign folder: %s (campaign.csv, summary.json, report.md)\n", o.out.c_str());
+  std::printf("campaign folder: %s (campaign.csv, summary.json, report.md%s)\n", o.out.c_str(),
+              html ? ", report.html" : "");
   return failed + missing > 0 ? kRunsFailed : 0;
 }
 

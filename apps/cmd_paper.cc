@@ -65,6 +65,7 @@ int RunPaperCommand(const PaperOptions& o) {
   if (!o.no_plots) {
     std::fflush(stdout);
     plots.Add("plot_paper.py", o.out);
+    plots.Add("html_report.py", o.out);  // after the figures and the animation it embeds
     if (!plots.Finish()) std::cerr << "beamguide: paper figures could not be made (python with matplotlib needed)\n";
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("paper: figures drawn, %.1f s in all\n", total);
@@ -75,6 +76,7 @@ int RunPaperCommand(const PaperOptions& o) {
     rc = Animate(folder, folder + "/animation.mp4", AnimationOptions{});
   }
   if (o.animate) std::printf("animation: %s/%s/animation.mp4\n", o.out.c_str(), kAnimatedRun);
+  if (!o.no_plots) std::printf("report: %s/report.html\n", o.out.c_str());
   std::printf("report: %s/report.md\nsummary: %s/summary.json\n", o.out.c_str(), o.out.c_str());
   return rc;
 }
@@ -85,7 +87,7 @@ const CommandRegistrar kPaper("paper", "Reproduce the paper's experiments (secti
                                 app.add_option("--out", o->out, "Folder for the runs, figures and report")->required();
                                 app.add_option("--scenarios", o->scenarios, "Folder of the paper scenarios");
                                 app.add_option("--threads", o->threads, "Runs in parallel (default: all cores)");
-                                app.add_flag("--no-plots", o->no_plots, "Skip the PNG figures");
+                                app.add_flag("--no-plots", o->no_plots, "Skip the PNG figures (and report.html)");
                                 app.add_flag("--animate", o->animate,
                                              "Also film the impulse run: impulse_endpoint/animation.mp4");
                                 return [o]() { return RunPaperCommand(*o); };

@@ -107,6 +107,7 @@ int Run(const RunOptions& o) {
     a.dataset = o.record;  // the recorded frames, when there are some, in the detector inset
     animate_rc = Animate(o.out, o.out + "/animation.mp4", a);
   }
+  if (!o.no_plots) PlotFolder("html_report.py", o.out);  // report.html: metrics, figures, animation, config
   std::printf("%s (%s control, %s + %s)\n", scenario.name.c_str(), scenario.controller.mode.c_str(),
               scenario.sensor.type.c_str(), scenario.detector_name().c_str());
   PrintMetric("settle time (0.12 mm)", m.settle_time_s, "s");
@@ -142,7 +143,7 @@ const CommandRegistrar kRun("run", "Run one closed-loop scenario and write its r
       ->capture_default_str();
   app.add_option("--record-every", o->record_every, "Record only every N-th camera frame (the first, N+1-th, ...)")
       ->capture_default_str();
-  app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots");
+  app.add_flag("--no-plots", o->no_plots, "Do not make the PNG plots (nor report.html)");
   app.add_flag("--animate", o->animate,
                "Also make animation.mp4 in the run folder (beamguide animate; with --record its frames are shown)");
   app.add_flag("--quiet", o->quiet, "No progress line");

@@ -5,7 +5,7 @@ matplotlib start once rather than once per folder.
 Reads jobs from stdin, one a line, "SCRIPT<TAB>FOLDER", where SCRIPT is one of
 the plot scripts beside this file whose main(FOLDER) draws a folder
 (plot_run.py, plot_paper.py, plot_frf.py, plot_campaign.py; animate_run.py
-films a run folder into FOLDER/animation.mp4); draws each job as
+films a run folder into FOLDER/animation.mp4, html_report.py writes FOLDER/report.html); draws each job as
 it arrives (the tool feeds them while it is still simulating) and prints one
 progress line per job on stderr. Exits 1 after the last job if any failed.
 """
@@ -17,7 +17,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-SCRIPTS = {"plot_run.py", "plot_paper.py", "plot_frf.py", "plot_campaign.py", "animate_run.py"}
+SCRIPTS = {"plot_run.py", "plot_paper.py", "plot_frf.py", "plot_campaign.py", "animate_run.py", "html_report.py"}
 
 
 def run_job(modules, script, folder):
