@@ -68,6 +68,8 @@ def read_columns(folder):
             c[k] = [r[j] for r in rows] if k == "mode" else np.array([float(r[j]) for r in rows])
         except (ValueError, IndexError):
             raise Failure(3, f"{path}: column {k} has a row that is not a number or is short")
+    j = header.index("beam_on") if "beam_on" in header else None  # older run folders lack it
+    c["beam_on"] = np.array([r[j] == "1" if j is not None and j < len(r) else True for r in rows])
     return c
 
 

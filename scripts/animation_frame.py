@@ -61,7 +61,7 @@ class Animation:
         self._detector_axes()
         self._trace_axes()
         self.moving = [self.link1, self.link2, self.spot, self.z_path, self.z_tip, self.z_beam, self.z_spot,
-                       self.d_true, self.d_meas, self.cursor, self.band_cursor, self.title, self.mode_text]
+                       self.d_true, self.d_meas, self.d_note, self.cursor, self.band_cursor, self.title, self.mode_text]
         if self.image is not None:
             self.moving.insert(0, self.image)
         # what does not move is drawn once; each frame redraws only the moving artists over it
@@ -145,6 +145,7 @@ class Animation:
             ax.set_title(f"detector {w}x{h} px (schematic: spot marks, no pixels)", fontsize=9)
         (self.d_true,) = ax.plot([], [], "o", mfc="none", mec="#33dd55", ms=22, mew=1.2)
         (self.d_meas,) = ax.plot([], [], "+", color="#ff4040", ms=30, mew=0.8)
+        self.d_note = ax.text(0.5, 0.93, "", transform=ax.transAxes, ha="center", color="#ffcc00", fontsize=10)
         ax.set_xlabel("green ring: true spot, red cross: measured", fontsize=8)
 
     def _trace_axes(self):
@@ -198,7 +199,9 @@ class Animation:
             self.image.set_data(self.dataset.frame(tk))
         u = self.u0 + c["true_x_m"][i] / self.pitch
         v = self.v0 + c["true_y_m"][i] / self.pitch
-        self.d_true.set_data([u], [v])
+        on = c["beam_on"][i] and -0.5 <= u <= cfg["width_px"] - 0.5 and -0.5 <= v <= cfg["height_px"] - 0.5
+        self.d_true.set_data([u] if on else [], [v] if on else [])
+        self.d_note.set_text("" if on else ("beam off" if not c["beam_on"][i] else "spot off the detector"))
         if c["meas_found"][i] > 0:
             self.d_meas.set_data([self.u0 + c["meas_x_m"][i] / self.pitch], [self.v0 + c["meas_y_m"][i] / self.pitch])
         else:
