@@ -10,7 +10,7 @@ target_include_directories(beamguide_bench_kit PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(beamguide_bench_kit PUBLIC beamguide_common beamguide_data beamguide_sim_optics
                       nlohmann_json::nlohmann_json PRIVATE beamguide_warnings)
 
-add_executable(beamguide main.cc plots.cc plot_queue.cc benchmark_preset.cc slurm_jobs.cc interrupt_signal.cc ${BEAMGUIDE_COMMAND_SOURCES})
+add_executable(beamguide main.cc plots.cc plot_queue.cc animation.cc benchmark_preset.cc slurm_jobs.cc interrupt_signal.cc ${BEAMGUIDE_COMMAND_SOURCES})
 # the interpreter that draws the plots (Debian's python3 with matplotlib)
 target_compile_definitions(beamguide PRIVATE BEAMGUIDE_PYTHON="${BEAMGUIDE_PYTHON}")
 target_include_directories(beamguide PRIVATE ${PROJECT_SOURCE_DIR})
