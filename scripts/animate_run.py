@@ -29,6 +29,7 @@ import shutil
 import subprocess
 import sys
 import time
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -124,16 +125,29 @@ class Dataset:
         self.times = np.array([float(r["time_s"]) for r in rows])
         self.files = [r["file"] for r in rows]
 
+    def raw_frame(self, k):
+        """Frame k of frames.raw (data/FORMAT.md: version 1, or 2 with a CRC-32 after each frame)."""
+        path = self.folder / "frames.raw"
+        n = self.w * self.h
+        frame_bytes = n * np.dtype(self.dtype).itemsize
+        with open(path, "rb") as f:
+            header = f.read(32)
+            if header[:8] not in (b"BGRAWFR1", b"BGRAWFR2"):
+                raise Failure(3, f"{path}: not a raw frame container of version 1 or 2")
+            trailer = int.from_bytes(header[24:28], "little") if header[:8] == b"BGRAWFR2" else 0
+            f.seek(32 + k * (frame_bytes + trailer))
+            data = f.read(frame_bytes + trailer)
+        if len(data) != frame_bytes + trailer:
+            raise Failure(3, f"{path}: frame {k} is cut short")
+        if trailer and zlib.crc32(data[:frame_bytes]) != int.from_bytes(data[frame_bytes:frame_bytes + 4], "little"):
+            raise Failure(3, f"{path}: frame {k} is damaged (its CRC-32 disagrees)")
+        return np.frombuffer(data[:frame_bytes], self.dtype).reshape(self.h, self.w).astype(float)
+
     def frame(self, t):
         k = int(np.clip(np.searchsorted(self.times, t, side="right") - 1, 0, len(self.files) - 1))
         name = self.files[k]
         if name.startswith("frames.raw#"):
-            n = self.w * self.h
-            size = np.dtype(self.dtype).itemsize
-            a = np.fromfile(self.folder / "frames.raw", self.dtype, n, offset=32 + int(name[11:]) * n * size)
-            if a.size != n:
-                raise Failure(3, f"{self.folder / 'frames.raw'}: frame {name[11:]} is cut short")
-            return a.reshape(self.h, self.w).astype(float)
+            return self.raw_frame(int(name[11:]))
         from PIL import Image
 
         return np.asarray(Image.open(self.folder / name), dtype=float)
