@@ -17,7 +17,11 @@ void RejectDuplicateKeys(const YAML::Node& node, const std::string& where) {
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
-      if (!it->first.IsScalar()) continue;
+      if (!it->first.IsScalar()) {
+        // `{a: 1}: 2`, `[a]: 2`, `~: 2`: no key of ours is anything but a name
+        throw ConfigError(where + ":" + std::to_string(it->first.Mark().line + 1) +
+                          ": a key must be a name, not a map, list or null");
+      }
       const std::string key = it->first.Scalar();
       if (!seen.insert(key).second) {
         // yaml-cpp keeps both entries and a lookup sees only the first: refuse it
@@ -131,7 +135,8 @@ void ParamsLoader::Angle(const char* key_deg, double& field_rad) {
 void ParamsLoader::Finish() const {
   if (!node_ || node_.IsNull()) return;
   for (const auto& kv : node_) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar()) throw ConfigError(where_ + ": a key must be a name, not a map, list or null");
+    const std::string key = kv.first.Scalar();
     if (!known_.count(key)) {
       std::string list;
       for (const auto& k : known_) list += (list.empty() ? "" : ", ") + k;

@@ -134,6 +134,21 @@ TEST(LoadParams, UnknownKeyNamesFileAndKey) {
   EXPECT_TRUE(Contains(ErrorOf(YAML::Load("angle_rad: 1"), "t"), "unknown key 'angle_rad'"));
 }
 
+// found by fuzzing: a map or list as a key was a yaml-cpp conversion error (an "internal error")
+TEST(LoadParams, KeyThatIsNotANameIsAConfigError) {
+  for (const char* text : {"{}: 1", "[a, b]: 1", "{length_m: 1}: 2", "~: 1"}) {
+    EXPECT_TRUE(Contains(ErrorOf(YAML::Load(text), "det"), "det: a key must be a name")) << text;
+    const std::string path = WriteYaml("key_not_a_name", std::string("inner:\n  ") + text + "\n");
+    try {
+      LoadYamlFile(path);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_TRUE(Contains(e.what(), path + ":2: a key must be a name")) << e.what();
+    }
+    std::remove(path.c_str());
+  }
+}
+
 TEST(LoadParams, BadValuesAreConfigErrorsNamingTheKey) {
   const std::string bad = ErrorOf(YAML::Load("length_m: abc"), "scn.yaml: arm");
   EXPECT_TRUE(Contains(bad, "scn.yaml: arm.length_m")) << bad;
