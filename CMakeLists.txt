@@ -3,6 +3,7 @@ project(beamguide VERSION 0.1.0 LANGUAGES CXX)
 
 # Options --------------------------------------------------------------------
 option(BEAMGUIDE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BEAMGUIDE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang, with BEAMGUIDE_SANITIZE)" OFF)
 if(DEFINED ENV{CI})
   set(_werror_default ON)
 else()
@@ -24,7 +25,7 @@ if(_beamguide_top_level AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYP
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 include(GNUInstallDirs)
-if(BEAMGUIDE_BUILD_TESTS)
+if(BEAMGUIDE_BUILD_TESTS OR BEAMGUIDE_FUZZ)
   enable_testing()  # before any folder adds a test (python/ does)
 endif()
 
@@ -68,8 +69,16 @@ if(BEAMGUIDE_WERROR)
   target_compile_options(beamguide_warnings INTERFACE -Werror)
 endif()
 if(BEAMGUIDE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # no recovery: the first UBSan report ends the program, so a test fails on it
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(BEAMGUIDE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT BEAMGUIDE_SANITIZE)
+    message(FATAL_ERROR "BEAMGUIDE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++) and -DBEAMGUIDE_SANITIZE=ON")
+  endif()
+  # coverage feedback from all of our code; the fuzz targets link libFuzzer itself
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Libraries are shared: what a library links PRIVATE (ViSP, Bullet, most of
@@ -141,4 +150,7 @@ if(BEAMGUIDE_BUILD_TESTS)
 endif()
 if(BEAMGUIDE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(BEAMGUIDE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
