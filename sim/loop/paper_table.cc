@@ -164,11 +164,11 @@ PaperExperiment Reacquisition() {
                     .Json("reacquired")
                     .Bound(AtLeast(1, "paper: the beam is found again")),
                 Derived(PaperRunKey(re) + " lost_at_s", {re},
-                        [re](const Runs& r) { return NanIfNegative(M(r, re).lost_at_s); })
+                        [=](const Runs& r) { return NanIfNegative(M(r, re).lost_at_s); })
                     .Json("lost_at_s")
                     .Bound(Near(0.8, 0.01, "the scenario's interruption starts at 0.8 s")),
                 Derived(PaperRunKey(re) + " reacquired_at_s", {re},
-                        [re](const Runs& r) { return NanIfNegative(M(r, re).reacquired_at_s); })
+                        [=](const Runs& r) { return NanIfNegative(M(r, re).reacquired_at_s); })
                     .Json("reacquired_at_s")
                     .Bound(Between(2.6, 2.7, "the interruption ends at 2.6 s; found within 0.1 s"))}},
               {"final error", "within 0.1 mm", "{} mm",
@@ -181,7 +181,7 @@ PaperExperiment Tolerance() {
   const Id joint = Id::kToleranceJoint;
   const PaperMeasure predicted_mm =
       Derived(PaperRunKey(joint) + " predicted miss", {joint},
-              [joint](const Runs& r) { return PredictedToleranceMiss(FindPaperRun(r, joint).loaded) * 1e3; });
+              [=](const Runs& r) { return PredictedToleranceMiss(FindPaperRun(r, joint).loaded) * 1e3; });
   return {"tolerance",
           "section 2: tolerances (links +{link_error_mm} mm, joint-2 zero +{joint2_zero_deg} deg)",
           {
@@ -194,7 +194,7 @@ PaperExperiment Tolerance() {
                     .Bound(AtMost(0.1, "paper: endpoint control does not see the errors"))}},
               {"", "", "",
                {Derived(PaperRunKey(joint) + " miss / predicted miss", {joint},
-                        [joint, predicted_mm](const Runs& r) {
+                        [=](const Runs& r) {
                           return M(r, joint).final_error_mm / predicted_mm.value(r);
                         })
                     .Bound(Near(1.0, 0.05, "joint control misses by what the geometry predicts"))}},
