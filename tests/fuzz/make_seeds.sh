@@ -18,6 +18,7 @@ cp "$here"/seeds/campaign/* "$out/campaign/"
 cp "$here"/seeds/image/* "$out/image/"
 cp "$here"/seeds/detector_config/* "$out/detector_config/"
 cp "$here"/seeds/detections/* "$out/detections/"
+cp "$here"/seeds/manifest/* "$out/manifest/"
 
 # three 16x12 frames with truth, in each storage
 cat > "$out/record.yaml" <<'YAML'

@@ -1,5 +1,6 @@
 // A dataset's manifest.yaml. A manifest that parses must parse again from the
-// text it writes (export and the writers rely on it).
+// text it writes (export and the writers rely on it), written as the writers
+// write it: at the current format version.
 #include <string>
 
 #include "beamguide/data/dataset.h"
@@ -9,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace beamguide;
   const std::string text(reinterpret_cast<const char*>(data), size);
   fuzz::ExpectOnlyOurErrors([&] {
-    const data::DatasetManifest m = data::DatasetManifest::FromYaml(text, "manifest.yaml");
+    data::DatasetManifest m = data::DatasetManifest::FromYaml(text, "manifest.yaml");
+    m.format_version = data::kFormatVersion;
     const std::string written = m.ToYaml();
     try {
       const data::DatasetManifest again = data::DatasetManifest::FromYaml(written, "written");
