@@ -98,6 +98,33 @@ T Read(const YAML::Node& root, const char* key, const std::string& where, bool r
   }
 }
 
+// True for UTF-8 without control characters: a manifest string is written
+// back by export, and yaml-cpp writes invalid UTF-8 in a key unquoted, so it
+// would not read back the same.
+bool IsCleanText(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x20 || c == 0x7f) return false;
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    if (extra < 0 || (extra > 0 && i + extra >= s.size())) return false;
+    for (int k = 1; k <= extra; ++k) {
+      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
+    }
+    i += 1 + extra;
+  }
+  return true;
+}
+
+// A key or string value: a scalar of clean text, else an InputError naming `what`.
+std::string TextOf(const YAML::Node& n, const std::string& where, const std::string& what) {
+  const std::string line = " (line " + std::to_string(n.Mark().line + 1) + ")";
+  if (!n.IsScalar()) throw InputError(where + ": " + what + " must be a plain text, not a map, list or null" + line);
+  if (!IsCleanText(n.Scalar())) {
+    throw InputError(where + ": " + what + " holds a control character or is not UTF-8" + line);
+  }
+  return n.Scalar();
+}
+
 }  // namespace
 
 DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::string& where) {
@@ -113,7 +140,7 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
       "gain_e_per_adu", "black_level_adu", "read_noise_e", "camera", "units", "has_truth", "extra_columns", "conditions",
       "provenance", "frame_count", "complete"};
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = TextOf(kv.first, where, "a key");
     if (!known.count(key)) {
       throw InputError(where + ": unknown key '" + key + "' (line " + std::to_string(kv.first.Mark().line + 1) + ")");
     }
@@ -184,10 +211,10 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
       if (!c.IsMap() || !c["id"]) throw InputError(where + ": each condition needs an 'id'" + line);
       DatasetCondition cond;
       for (const auto& kv : c) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = TextOf(kv.first, where, "a condition key");
         try {
           if (key == "id") {
-            cond.id = kv.second.as<std::string>();
+            cond.id = TextOf(kv.second, where, "a condition id");
           } else {
             cond.values.emplace_back(key, kv.second.as<double>());
           }
@@ -201,7 +228,9 @@ DatasetManifest DatasetManifest::FromYaml(const std::string& text, const std::st
   }
   if (const YAML::Node prov = root["provenance"]) {
     if (!prov.IsMap()) throw InputError(where + ": 'provenance' must be a map");
-    for (const auto& kv : prov) m.provenance[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    for (const auto& kv : prov) {
+      m.provenance[TextOf(kv.first, where, "a provenance key")] = TextOf(kv.second, where, "a provenance value");
+    }
   }
   m.frame_count = Read<std::int64_t>(root, "frame_count", where, true, 0);
   if (m.frame_count < 0) throw InputError(where + ": frame_count must be >= 0");

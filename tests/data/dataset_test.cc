@@ -520,6 +520,34 @@ TEST(DatasetManifest, ValidationNamesFileAndKey) {
   }
 }
 
+// found by fuzzing: a key that is a map was a yaml-cpp conversion error (an
+// internal error), and a provenance key that is not UTF-8 was written back
+// unquoted by export, so it did not read back the same
+TEST(DatasetManifest, KeysAndStringsMustBeCleanText) {
+  const std::string good = TestManifest().ToYaml();
+  auto message = [](const std::string& text) {
+    try {
+      DatasetManifest::FromYaml(text, "x/manifest.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(good + "{a: 1}: 2\n").find("x/manifest.yaml: a key must be a plain text"), std::string::npos)
+      << message(good + "{a: 1}: 2\n");
+  const std::string with_prov = good.substr(0, good.find("provenance:"));
+  const std::string tail = "frame_count: 0\ncomplete: false\n";
+  EXPECT_NE(message(with_prov + "provenance: {[a]: b}\n" + tail).find("a provenance key must be a plain text"),
+            std::string::npos);
+  EXPECT_NE(message(with_prov + "provenance: {a: [b]}\n" + tail).find("a provenance value must be a plain text"),
+            std::string::npos);
+  EXPECT_NE(message(with_prov + "provenance: {\"\xff\xfe\": b}\n" + tail).find("is not UTF-8"), std::string::npos)
+      << message(with_prov + "provenance: {\"\xff\xfe\": b}\n" + tail);
+  EXPECT_NE(message(with_prov + "provenance: {a: \"b\\x1fc\"}\n" + tail).find("a control character"),
+            std::string::npos);
+  EXPECT_EQ(message(with_prov + "provenance: {generator: \"r\xc3\xa9sum\xc3\xa9 \xe2\x82\xac\"}\n" + tail), "no error");
+}
+
 TEST(Csv, QuotedCellsPerRfc4180) {
   std::vector<std::string> cells;
   ASSERT_TRUE(SplitCsvLine("a,\"b, c\",\"say \"\"hi\"\"\",,\"\"", cells));

@@ -15,7 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string written = m.ToYaml();
     try {
       const data::DatasetManifest again = data::DatasetManifest::FromYaml(written, "written");
-      fuzz::Require(again.ToYaml() == written, "the written manifest reads back the same");
+      fuzz::Require(again.ToYaml() == written,
+                    "the written manifest reads back the same:\n" + written + "---- read back and written again:\n" +
+                        again.ToYaml());
     } catch (const InputError& e) {
       fuzz::Require(false, std::string("the written manifest does not read back: ") + e.what() + "\n" + written);
     }
