@@ -1,6 +1,9 @@
 #include "beamguide/sim/campaign/campaign_spec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "beamguide/common/config_reader.h"
@@ -18,6 +21,25 @@ void RequireKey(const std::string& key, const std::string& field) {
 void RequireValueList(const YAML::Node& values, const std::string& field, const std::string& key) {
   if (!values.IsSequence()) throw ConfigError(field + " (key " + key + "): expected a list of values");
   if (values.size() == 0) throw ConfigError(field + " (key " + key + "): empty axis, give at least one value");
+}
+
+// A campaign's names, keys and values go into runs.json, and JSON holds only
+// UTF-8: a file that is not UTF-8 is refused at load, naming the line (the
+// JSON writer would otherwise fail after the campaign started).
+void RequireUtf8(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    bool ok = extra >= 0 && (extra == 0 || i + extra < text.size());
+    for (int k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (!ok) {
+      const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+      throw ConfigError(path + ":" + std::to_string(line) + ": not UTF-8 text (byte " + std::to_string(i) + ")");
+    }
+    i += 1 + extra;
+  }
 }
 
 }  // namespace
@@ -103,6 +125,7 @@ void CampaignSpec::Validate() const {
 
 CampaignSpec LoadCampaignSpec(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
+  RequireUtf8(path);
   CampaignSpec spec;
   LoadParamsFromFile(root, path, spec);
   if (spec.variants.empty()) spec.variants.push_back(VariantSpec{"base", "", {}});

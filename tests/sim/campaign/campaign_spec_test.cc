@@ -36,6 +36,16 @@ TEST(CampaignSpec, UnknownKeyNamesFileAndKey) {
   EXPECT_NE(e2.find("grid[0]: unknown key 'valeus'"), std::string::npos) << e2;
 }
 
+// found by fuzzing: a name that is not UTF-8 loaded, then writing runs.json threw a JSON type error
+TEST(CampaignSpec, TextThatIsNotUtf8NamesFileAndLine) {
+  const std::string dir = FreshDir("not_utf8");
+  const std::string e = ErrorOf(dir, "grid:\n  - {key: guidance.announce, values: [fin\x86\x86" "al]}\n");
+  EXPECT_NE(e.find(dir + "/c.yaml:"), std::string::npos) << e;
+  EXPECT_NE(e.find(": not UTF-8 text"), std::string::npos) << e;
+  const Campaign ok = LoadCampaign(TinyCampaign(dir, "# r\xc3\xa9sum\xc3\xa9 \xe2\x82\xac\n"));
+  EXPECT_NO_THROW((void)RunListJson(ok).dump());
+}
+
 TEST(CampaignSpec, KeyNotInScenarioNamesFileAndKey) {
   const std::string dir = FreshDir("not_in_scenario");
   const std::string e = ErrorOf(dir, "grid:\n  - {key: arm.link2.no_such_key, values: [1]}\n");
