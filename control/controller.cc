@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/control/sincos_table.h"
 
 namespace beamguide::control {
 
@@ -78,9 +79,13 @@ void Controller::Estimate(const Input& in) {
   // theta1 from the sighting (no joint-1 encoder)
   if (gated_.valid && gated_.fresh) {
     theta1_.Anchor(in.beam_W_m, gated_.offset_T_m, q_est_[1]);
-    const Eigen::Vector2d q(theta1_.theta1_rad(), q_est_[1]);
-    const Eigen::Vector2d seen_W = ForwardKinematics(model_.geometry, q) + ToolToWorld(q.sum(), gated_.offset_T_m);
-    recovery_.Observe(in.time_s, in.beam_W_m, seen_W);
+    if (supervisor_.mode() == SupervisorMode::kTracking) {
+      recovery_.ObserveTracking(in.time_s, in.beam_W_m);  // where it is seen is never needed then
+    } else {
+      const Eigen::Vector2d q(theta1_.theta1_rad(), q_est_[1]);
+      const Eigen::Vector2d seen_W = ForwardKinematics(model_.geometry, q) + ToolToWorld(q.sum(), gated_.offset_T_m);
+      recovery_.Observe(in.time_s, in.beam_W_m, seen_W);
+    }
   }
   q_est_[0] = theta1_.theta1_rad();
 }
@@ -105,7 +110,10 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   // latency after the start) nothing has been missed: the supervisor waits.
   if (in.detection_fresh) sensor_started_ = true;
   if (sensor_started_) supervisor_.Update(in.time_s, gated_.valid, gated_.valid && recovery_.ReadyToTrack(gated_.offset_T_m));
-  recovery_.Plan(in.time_s, announced, ForwardKinematics(model_.geometry, q), supervisor_);
+  // the tip in W only where the plan reads it (not while tracking: no trigonometry then)
+  const Eigen::Vector2d tip_W =
+      Recovering(supervisor_.mode()) ? ForwardKinematics(model_.geometry, q) : Eigen::Vector2d::Constant(std::nan(""));
+  recovery_.Plan(in.time_s, announced, tip_W, supervisor_);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();
   // warm: the follower kept running beside the prediction (below) and the
@@ -134,7 +142,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     // the announced beam velocity, or with none announced the one seen
     const Eigen::Vector2d v_beam_W =
         IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
-    f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, v_beam_W);
+    f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), v_beam_W);
     const EndpointFollower::Output step = follower_.Step(f);
     qd = step.qd_motion_rad_s;
     out.dither_rad_s = step.dither_rad_s;
@@ -151,7 +159,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
       EndpointFollower::Input f;
       f.offset_valid = false;
       f.encoder2_count = encoder2_used_;
-      f.beam_velocity_T_m_s = WorldToTool(theta1_.theta1_rad() + theta2, ref.v_W);
+      f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), ref.v_W);
       follower_.Step(f);
     }
   }

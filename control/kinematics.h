@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "beamguide/common/errors.h"
+#include "beamguide/control/sincos_table.h"
 
 namespace beamguide::control {
 
@@ -60,5 +61,12 @@ Eigen::Vector2d Eq2WorldRateToJointRate(const TwoLinkGeometry& g, const Eigen::V
 // Rotates a world-frame vector into the tool frame at theta12 = theta1 + theta2.
 Eigen::Vector2d WorldToTool(double theta12_rad, const Eigen::Vector2d& v_W);
 Eigen::Vector2d ToolToWorld(double theta12_rad, const Eigen::Vector2d& v_T);
+// Same from sin and cos of theta12 (e.g. TableSinCos, control/sincos_table.h).
+inline Eigen::Vector2d WorldToTool(const SinCos& t12, const Eigen::Vector2d& v_W) {
+  return {t12.cos * v_W.x() + t12.sin * v_W.y(), -t12.sin * v_W.x() + t12.cos * v_W.y()};
+}
+inline Eigen::Vector2d ToolToWorld(const SinCos& t12, const Eigen::Vector2d& v_T) {
+  return {t12.cos * v_T.x() - t12.sin * v_T.y(), t12.sin * v_T.x() + t12.cos * v_T.y()};
+}
 
 }  // namespace beamguide::control

@@ -27,6 +27,10 @@ void Recovery::Observe(double t_s, const Eigen::Vector2d& p_W, const Eigen::Vect
   in_gap_ = false;
 }
 
+void Recovery::ObserveTracking(double t_s, const Eigen::Vector2d& p_W) {
+  Observe(t_s, p_W, Eigen::Vector2d::Constant(std::nan("")));  // NaN: never read (see the header)
+}
+
 bool Recovery::CanPredict(const Announced& a) const {
   // the paper's level (a target, no segment) heads to the target as the paper does
   return a.segment != nullptr || !IsAnnounced(a.target_W);

@@ -88,8 +88,12 @@ class Recovery {
   // it: the tool point from theta1, coarse theta2, plus the measured offset;
   // servoing to it closes the loop on the measurement itself).
   void Observe(double t_s, const Eigen::Vector2d& p_W, const Eigen::Vector2d& seen_W);
+  // The same while tracking, without seen_W: only a sighting after a loss is
+  // ever servoed to (Reference, HeadingTarget read it after one), and every
+  // one after the loss comes through Observe() before it is read.
+  void ObserveTracking(double t_s, const Eigen::Vector2d& p_W);
   // Moves the supervisor through the recovery phases; tip_W is where the
-  // controller's estimates put the tip.
+  // controller's estimates put the tip (read only while Recovering(supervisor.mode())).
   void Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W, Supervisor& supervisor);
   // The world-frame reference of the law `law` in mode `mode`.
   BeamState Reference(double t_s, const Announced& a, ActiveLaw law, SupervisorMode mode) const;

@@ -6,20 +6,32 @@ namespace beamguide::control {
 
 bool Theta1Estimator::Anchor(const Eigen::Vector2d& p_beam_W, const Eigen::Vector2d& offset_T_m,
                              double theta2_meas_rad) {
-  const ElbowBranch branch = theta2_meas_rad >= 0.0 ? ElbowBranch::kPositive : ElbowBranch::kNegative;
-  // the offset's rotation into W needs theta12: fixed-point passes, each one
-  // shrinking the error by about |e_T| / reach (~0.003), reach 1e-11 rad in four
-  double theta12 = (anchored_ ? theta1_rad_ : 0.0) + theta2_meas_rad;
-  Eigen::Vector2d q;
-  for (int pass = 0; pass < 4; ++pass) {
-    const Eigen::Vector2d p_tool_W = p_beam_W - ToolToWorld(theta12, offset_T_m);
-    if (!InverseKinematics(geometry_, p_tool_W, branch, &q)) return false;
-    theta12 = q[0] + q[1];
-  }
-  theta1_rad_ = q[0];
-  theta2_ik_rad_ = q[1];
+  // p_beam = L1 u(theta1) + L2 u(theta12) + R(theta12) e_T = L1 u(theta1) + L2' u(theta12 + alpha)
+  // with (L2 + e_x, e_y) = L2' u(alpha): the measured offset lengthens and
+  // turns link 2, and the IK of p_beam on the links (L1, L2') gives theta1 and
+  // theta2 + alpha directly (the fixed point of iterating the rotation of e_T).
+  const double l1 = geometry_.link1_length_m;
+  const double ax = geometry_.link2_length_m + offset_T_m.x(), ay = offset_T_m.y();
+  const double l2 = std::sqrt(ax * ax + ay * ay);
+  double c2 = (p_beam_W.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  constexpr double kRounding = 1e-12;
+  if (!std::isfinite(c2) || std::fabs(c2) > 1.0 + kRounding) return false;
+  c2 = std::fmax(-1.0, std::fmin(1.0, c2));
+  // the branch of the measured theta2 (alpha, |e_T| / L2 < 0.01 rad, moves it off the branch only at theta2 ~ 0)
+  double s2 = std::sqrt(1.0 - c2 * c2);
+  if (theta2_meas_rad < 0.0) s2 = -s2;
+  // theta1 = angle(p_beam) - angle(L1 + L2' c2, L2' s2), as one atan2
+  const double a = l1 + l2 * c2, b = l2 * s2;
+  theta1_rad_ = std::atan2(p_beam_W.y() * a - p_beam_W.x() * b, p_beam_W.x() * a + p_beam_W.y() * b);
+  ik_s2_ = s2;
+  ik_c2_ = c2;
+  ik_link2_ = {ax, ay};
   anchored_ = true;
   return true;
+}
+
+double Theta1Estimator::theta2_ik_rad() const {
+  return std::atan2(ik_s2_, ik_c2_) - std::atan2(ik_link2_.y(), ik_link2_.x());
 }
 
 }  // namespace beamguide::control

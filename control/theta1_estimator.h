@@ -29,9 +29,10 @@ class Theta1Estimator {
  public:
   explicit Theta1Estimator(const TwoLinkGeometry& geometry) : geometry_(geometry) { geometry_.Validate(); }
 
-  // Anchors theta1 from a sighting. theta2_meas selects the IK branch and,
-  // with the current estimate, rotates e_T into W. Returns false when p_W is
-  // out of reach of the nominal geometry (estimate unchanged).
+  // Anchors theta1 from a sighting, in closed form (the offset is part of
+  // link 2 for the IK; no iteration on theta12). theta2_meas selects the IK
+  // branch. Returns false when p_W is out of reach of the nominal geometry
+  // (estimate unchanged).
   bool Anchor(const Eigen::Vector2d& p_beam_W, const Eigen::Vector2d& offset_T_m, double theta2_meas_rad);
   // Integrates the joint-1 speed over dt.
   void Propagate(double theta1_dot_rad_s, double dt_s) { theta1_rad_ += theta1_dot_rad_s * dt_s; }
@@ -40,12 +41,14 @@ class Theta1Estimator {
   double theta1_rad() const { return theta1_rad_; }
   bool anchored() const { return anchored_; }
   // theta2 from the same inverse kinematics (a finer value than the encoder's).
-  double theta2_ik_rad() const { return theta2_ik_rad_; }
+  double theta2_ik_rad() const;
 
  private:
   TwoLinkGeometry geometry_;
   double theta1_rad_ = 0.0;
-  double theta2_ik_rad_ = 0.0;
+  // the last anchoring's IK, for theta2_ik_rad() (computed when read)
+  double ik_s2_ = 0.0, ik_c2_ = 1.0;
+  Eigen::Vector2d ik_link2_ = Eigen::Vector2d::UnitX();  // (L2 + e_x, e_y)
   bool anchored_ = false;
 };
 
