@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beamguide/control/sincos_table.h"
+
 namespace beamguide::control {
 
 void EndpointFollower::Params::Validate() const {
@@ -79,6 +81,9 @@ EndpointFollower::EndpointFollower(const Params& params, const NominalModel& mod
       model_(model),
       encoder2_(model.encoder2),
       table_(model.encoder2.counts_per_rev) {
+  // the integral's clamp, max_integral_m_s / ki per axis (unused where ki = 0)
+  const double ki[2] = {applied_.ki_x_per_s2, applied_.ki_y_per_s2};
+  for (int i = 0; i < 2; ++i) integral_bound_m_[i] = ki[i] > 0.0 ? applied_.max_integral_m_s / ki[i] : 0.0;
   Reset();
 }
 
@@ -151,18 +156,13 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   // the dither is not part of the motion the limits protect: the drive adds it
   const double elapsed_s = model_.period_s * static_cast<double>(tick_++);
   const double ramp = p.dither_ramp_s > 0.0 ? std::min(1.0, elapsed_s / p.dither_ramp_s) : 1.0;
-  out.dither_rad_s = ramp * std::sin(2.0 * M_PI * p.dither_hz * elapsed_s) * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
+  out.dither_rad_s = ramp * TableSinCos(2.0 * M_PI * p.dither_hz * elapsed_s).sin * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
     integral_m_ += e * model_.period_s;
     for (int i = 0; i < 2; ++i) {
-      if (ki[i] > 0.0) {
-        const double bound = p.max_integral_m_s / ki[i];
-        integral_m_[i] = std::clamp(integral_m_[i], -bound, bound);
-      } else {
-        integral_m_[i] = 0.0;
-      }
+      integral_m_[i] = ki[i] > 0.0 ? std::clamp(integral_m_[i], -integral_bound_m_[i], integral_bound_m_[i]) : 0.0;
     }
   }
   return out;

@@ -172,6 +172,7 @@ class EndpointFollower {
   Encoder encoder2_;
   TrigTable table_;
   Eigen::Vector2d integral_m_ = Eigen::Vector2d::Zero();  // integral of e, m*s
+  Eigen::Vector2d integral_bound_m_ = Eigen::Vector2d::Zero();  // |integral_m_| at most this
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
   // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;

@@ -11,6 +11,7 @@ TrigTable::TrigTable(int counts_per_rev) {
   if (counts_per_rev < 4) {
     throw ConfigError("trig table: counts_per_rev must be >= 4 (got " + std::to_string(counts_per_rev) + ")");
   }
+  if ((counts_per_rev & (counts_per_rev - 1)) == 0) mask_ = counts_per_rev - 1;
   sin_.resize(counts_per_rev);
   cos_.resize(counts_per_rev);
   for (int k = 0; k < counts_per_rev; ++k) {

@@ -24,10 +24,14 @@ class TrigTable {
 
  private:
   std::size_t Index(std::int64_t count) const {
+    // a power of two (the usual encoder) folds with a mask, not a division
+    if (mask_ >= 0) return static_cast<std::size_t>(count & mask_);
     const std::int64_t n = static_cast<std::int64_t>(sin_.size());
     std::int64_t k = count % n;
     return static_cast<std::size_t>(k < 0 ? k + n : k);
   }
+
+  std::int64_t mask_ = -1;  // counts_per_rev - 1 for a power of two, else -1
 
   std::vector<double> sin_;
   std::vector<double> cos_;
