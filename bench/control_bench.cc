@@ -50,7 +50,10 @@ BENCHMARK(BM_JointFeedbackMoveTo);
 // The whole endpoint controller's tick while it tracks: theta2 read between
 // the coarse encoder's edges, theta1 anchored at the sighting, supervisor,
 // recovery planner, follower, dither.
-void BM_ControllerStepTracking(benchmark::State& state) {
+// `announced`: the guidance system announces the beam's velocity (true) or
+// nothing (false: the follower's feed-forward is the velocity the beam
+// predictor fits to the last sightings).
+void RunControllerTracking(benchmark::State& state, bool announced) {
   using beamguide::control::Controller;
   Controller::Params p;
   p.follower.ki_y_per_s2 = 100.0;
@@ -62,6 +65,7 @@ void BM_ControllerStepTracking(benchmark::State& state) {
   in.detection_valid = in.detection_fresh = true;
   in.beam_W_m = {0.3, 0.75};
   in.target_W_m = {0.3, 0.75};
+  if (!announced) in.path_v_W_m_s = in.target_W_m = beamguide::control::NotAnnounced();
   std::int64_t k = 0;
   for (auto _ : state) {
     in.time_s = 0.0008 * static_cast<double>(k);
@@ -72,6 +76,9 @@ void BM_ControllerStepTracking(benchmark::State& state) {
     ++k;
   }
 }
+void BM_ControllerStepTracking(benchmark::State& state) { RunControllerTracking(state, true); }
+void BM_ControllerStepTrackingNothingAnnounced(benchmark::State& state) { RunControllerTracking(state, false); }
 BENCHMARK(BM_ControllerStepTracking);
+BENCHMARK(BM_ControllerStepTrackingNothingAnnounced);
 
 }  // namespace
