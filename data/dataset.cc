@@ -6,6 +6,7 @@
 
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
+#include "beamguide/common/utf8.h"
 
 namespace beamguide::data {
 
@@ -102,17 +103,11 @@ T Read(const YAML::Node& root, const char* key, const std::string& where, bool r
 // back by export, and yaml-cpp writes invalid UTF-8 in a key unquoted, so it
 // would not read back the same.
 bool IsCleanText(const std::string& s) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto c = static_cast<unsigned char>(s[i]);
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
     if (c < 0x20 || c == 0x7f) return false;
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
-    if (extra < 0 || (extra > 0 && i + extra >= s.size())) return false;
-    for (int k = 1; k <= extra; ++k) {
-      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
-    }
-    i += 1 + extra;
   }
-  return true;
+  return Utf8ErrorAt(s) == std::string::npos;
 }
 
 // A key or string value: a scalar of clean text, else an InputError naming `what`.

@@ -8,6 +8,7 @@
 
 #include "beamguide/common/config_reader.h"
 #include "beamguide/common/errors.h"
+#include "beamguide/common/utf8.h"
 
 namespace beamguide::sim::campaign {
 namespace {
@@ -29,16 +30,10 @@ void RequireValueList(const YAML::Node& values, const std::string& field, const 
 void RequireUtf8(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
-    bool ok = extra >= 0 && (extra == 0 || i + extra < text.size());
-    for (int k = 1; ok && k <= extra; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
-    if (!ok) {
-      const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n');
-      throw ConfigError(path + ":" + std::to_string(line) + ": not UTF-8 text (byte " + std::to_string(i) + ")");
-    }
-    i += 1 + extra;
+  const std::size_t i = Utf8ErrorAt(text);
+  if (i != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+    throw ConfigError(path + ":" + std::to_string(line) + ": not UTF-8 text (byte " + std::to_string(i) + ")");
   }
 }
 
