@@ -194,8 +194,12 @@ int RunOnSlurm(const cg::Campaign& c, const CampaignOptions& o) {
   return failed.empty() ? status : kRunsFailed;
 }
 
-// The campaign file a campaign folder was made from, by its runs.json.
-std::string CampaignFileOf(const std::string& dir) {
+// The campaign file a campaign folder was made from, and the runs it ran, by its runs.json.
+struct GatherSource {
+  std::string file;
+  nlohmann::json runs;
+};
+GatherSource CampaignFileOf(const std::string& dir) {
   const std::string list = dir + "/runs.json";
   if (!fs::is_directory(dir)) throw InputError("campaign gather: '" + dir + "' is not a folder");
   if (!fs::exists(list)) {
@@ -214,13 +218,7 @@ std::string CampaignFileOf(const std::string& dir) {
   if (!fs::exists(file)) {
     throw InputError("campaign gather: " + list + " names the campaign file " + file + ", which no longer exists");
   }
-  // the runs must be those the file gives today, else the folder is not its campaign's
-  const cg::Campaign now = cg::LoadCampaign(file);
-  if (cg::RunListJson(now)["runs"] != j["runs"]) {
-    throw InputError("campaign gather: " + file + " has changed since the campaign in '" + dir +
-                     "' ran (its runs differ from runs.json); rerun it with --resume");
-  }
-  return file;
+  return {file, j.value("runs", nlohmann::json())};
 }
 
 int Run(CampaignOptions o) {
@@ -229,9 +227,11 @@ int Run(CampaignOptions o) {
   std::vector<std::string> plugin_paths;
   for (const auto& p : LoadDetectorPlugins(o.detector_plugins)) plugin_paths.push_back(p.path);
   o.detector_plugins = plugin_paths;
+  GatherSource gathered;
   if (!o.gather.empty()) {
+    gathered = CampaignFileOf(o.gather);
     o.out = o.gather;
-    o.campaign = CampaignFileOf(o.gather);
+    o.campaign = gathered.file;
     o.collect = true;
   }
   if (o.campaign.empty()) throw ConfigError("campaign: give a CAMPAIGN.yaml (or `campaign gather DIR`)");
@@ -252,6 +252,11 @@ int Run(CampaignOptions o) {
   o.slurm.Validate();
   const int jobs = ThreadsOption(o.jobs, "campaign --jobs");
   const cg::Campaign c = cg::LoadCampaign(o.campaign);  // every key checked before anything runs
+  // gather: the runs must be those the file gives today, else the folder is not its campaign's
+  if (!o.gather.empty() && cg::RunListJson(c)["runs"] != gathered.runs) {
+    throw InputError("campaign gather: " + o.campaign + " has changed since the campaign in '" + o.gather +
+                     "' ran (its runs differ from runs.json); rerun it with --resume");
+  }
   PrepareOutputFolder(o.out, "campaign folder");
 
   if (o.collect) return Finish(c, cg::ReadRecords(c, o.out), o);
