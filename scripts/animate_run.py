@@ -124,22 +124,32 @@ class Dataset:
         self.dtype = "<u2" if int(m["bit_depth"]) > 8 else "u1"
         self.times = np.array([float(r["time_s"]) for r in rows])
         self.files = [r["file"] for r in rows]
+        self.stride = self.raw_stride() if any(f.startswith("frames.raw#") for f in self.files) else 0
+
+    def raw_stride(self):
+        """Bytes from one frame of frames.raw to the next (data/FORMAT.md: version 1,
+        or 2 with a CRC-32 after each frame); the header is read once."""
+        path = self.folder / "frames.raw"
+        try:
+            with open(path, "rb") as f:
+                header = f.read(32)
+        except OSError as e:
+            raise Failure(3, f"{path}: cannot read ({e.strerror})")
+        if header[:8] not in (b"BGRAWFR1", b"BGRAWFR2"):
+            raise Failure(3, f"{path}: not a raw frame container of version 1 or 2")
+        trailer = int.from_bytes(header[24:28], "little") if header[:8] == b"BGRAWFR2" else 0
+        return self.w * self.h * np.dtype(self.dtype).itemsize + trailer
 
     def raw_frame(self, k):
-        """Frame k of frames.raw (data/FORMAT.md: version 1, or 2 with a CRC-32 after each frame)."""
+        """Frame k of frames.raw, its CRC-32 checked in version 2."""
         path = self.folder / "frames.raw"
-        n = self.w * self.h
-        frame_bytes = n * np.dtype(self.dtype).itemsize
+        frame_bytes = self.w * self.h * np.dtype(self.dtype).itemsize
         with open(path, "rb") as f:
-            header = f.read(32)
-            if header[:8] not in (b"BGRAWFR1", b"BGRAWFR2"):
-                raise Failure(3, f"{path}: not a raw frame container of version 1 or 2")
-            trailer = int.from_bytes(header[24:28], "little") if header[:8] == b"BGRAWFR2" else 0
-            f.seek(32 + k * (frame_bytes + trailer))
-            data = f.read(frame_bytes + trailer)
-        if len(data) != frame_bytes + trailer:
+            f.seek(32 + k * self.stride)
+            data = f.read(self.stride)
+        if len(data) != self.stride:
             raise Failure(3, f"{path}: frame {k} is cut short")
-        if trailer and zlib.crc32(data[:frame_bytes]) != int.from_bytes(data[frame_bytes:frame_bytes + 4], "little"):
+        if self.stride > frame_bytes and zlib.crc32(data[:frame_bytes]) != int.from_bytes(data[frame_bytes:frame_bytes + 4], "little"):
             raise Failure(3, f"{path}: frame {k} is damaged (its CRC-32 disagrees)")
         return np.frombuffer(data[:frame_bytes], self.dtype).reshape(self.h, self.w).astype(float)
 
