@@ -21,6 +21,8 @@
 
 #include "beamguide/common/errors.h"
 #include "beamguide/data/csv.h"
+#include "beamguide/data/library_messages.h"
+#include "beamguide/data/png_file.h"
 #include "beamguide/data/raw_frames.h"
 
 namespace beamguide::data {
@@ -132,8 +134,8 @@ bool PngHeaderSize(const std::string& path, std::uint32_t& w, std::uint32_t& h) 
 
 // Decodes an image file as stored; an empty Mat and `reason` if it cannot or
 // if it is larger than any frame we read. A PNG's size is checked in its header
-// before decoding (its pixels could be gigabytes); OpenCV refuses other huge
-// files by throwing.
+// before decoding (its pixels could be gigabytes), and PNG goes through our libpng
+// reader, which keeps libpng's messages; OpenCV refuses other huge files by throwing.
 cv::Mat ReadImage(const std::string& path, std::string& reason) {
   std::uint32_t w = 0, h = 0;
   if (PngHeaderSize(path, w, h) && !vision::ImageSizeIsSupported(w, h)) {
@@ -153,15 +155,20 @@ cv::Mat ReadImage(const std::string& path, std::string& reason) {
     reason = std::string("cannot open the file (") + std::strerror(errno) + ")";
     return {};
   }
+  if (HasPngSignature(path)) {
+    return DecodePngFile(path, reason);  // refuses what ImageSizeIsSupported refuses
+  }
   cv::Mat img;
+  LibraryMessageCapture messages;  // OpenCV prints what a bad file does; we say it once
   try {
     img = cv::imread(path, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    reason = "cannot decode the image (" + e.err + ")";
+    reason = "cannot decode the image (" + ShortenOpenCvMessage(e.what()) + ")";
     return {};
   }
   if (img.empty()) {
-    reason = "cannot decode the image (corrupt or not an image)";
+    const std::string said = messages.Summary();
+    reason = "cannot decode the image (" + (said.empty() ? std::string("corrupt or not an image") : said) + ")";
   } else if (!vision::ImageSizeIsSupported(img.cols, img.rows)) {
     reason = "image is " + SizeText(img.cols, img.rows) + ", beyond the supported " + SupportedSizeText();
     img.release();
@@ -517,6 +524,7 @@ class VideoSource final : public FrameSource {
  public:
   VideoSource(const std::string& path, const ReadOptions& options) {
     options_ = options;
+    LibraryMessageCapture messages;  // what FFmpeg says about a bad file goes into our error
     // FFmpeg when this OpenCV has it (the other backends print noise on bad files)
     if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) {
       capture_.open(path, cv::CAP_FFMPEG);
@@ -525,7 +533,11 @@ class VideoSource final : public FrameSource {
     }
     info_.kind = "video";
     info_.path = path;
-    if (!capture_.isOpened()) throw InputError(path + ": cannot open as a video (nor is it an image or dataset)");
+    if (!capture_.isOpened()) {
+      const std::string said = messages.Summary();
+      throw InputError(path + ": cannot open as a video (nor is it an image or dataset)" +
+                       (said.empty() ? "" : ": " + said));
+    }
     const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
     info_.frames = count > 0 ? static_cast<std::int64_t>(count) : -1;
     if (!Read(first_)) throw InputError(path + ": the video has no readable frame");
@@ -553,8 +565,15 @@ class VideoSource final : public FrameSource {
   bool Read(FrameRecord& out) {
     for (;;) {
       cv::Mat raw;
-      if (!capture_.read(raw) || raw.empty()) return false;
+      std::string said;
+      {
+        LibraryMessageCapture messages;
+        if (!capture_.read(raw) || raw.empty()) return false;
+        said = messages.Summary();
+      }
       const std::int64_t index = index_++;
+      // FFmpeg conceals a damaged frame and says so: the frame is still read
+      if (!said.empty()) Warn(info_.path + " frame " + std::to_string(index) + ": the decoder reported: " + said);
       const double time_s = TimeOfFrameRead(index);
       std::string reason;
       cv::Mat img = ToGrey(raw, reason);
@@ -617,6 +636,7 @@ std::vector<fs::path> SortedImages(const fs::path& dir, const std::string& patte
 }  // namespace
 
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path, const ReadOptions& options) {
+  RouteLibraryMessages();  // before a prefetch thread starts reading
   const fs::path p(path);
   std::error_code ec;
   const std::string last = p.filename().string();

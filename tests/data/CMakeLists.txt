@@ -1,6 +1,6 @@
 beamguide_test(data_test
-  SOURCES dataset_test.cc frame_source_test.cc detections_file_test.cc
-  LINK beamguide_data beamguide_common beamguide_vision)
+  SOURCES dataset_test.cc frame_source_test.cc detections_file_test.cc png_file_test.cc
+  LINK beamguide_data beamguide_common beamguide_vision PNG::PNG)
 
 # command-level tests: they run the beamguide executable (BEAMGUIDE_CLI)
 beamguide_test(data_cli_test
