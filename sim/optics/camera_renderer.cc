@@ -475,10 +475,10 @@ void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender&
   const int sv0 = std::max(r.y, wv0_), sv1 = std::min(r.y + r.height, wv1_);
   const bool have_signal = n_spots > 0 && su0 < su1 && sv0 < sv1;
   for (int v = sv0; have_signal && v < sv1; ++v) {
-    const double* sig_row = &window_[static_cast<std::size_t>(v - wv0_) * ww - wu0_];
+    const double* sig_row = window_.data() + static_cast<std::size_t>(v - wv0_) * ww;
     std::uint16_t* dst = img.ptr<std::uint16_t>(v);
     for (int u = su0; u < su1; ++u) {
-      const double sig = sig_row[u];
+      const double sig = sig_row[u - wu0_];
       if (sig < params_.exact_noise_threshold_e) continue;
       const int idx = v * w + u;
       const bool hot = hot_mask_[idx] != 0;
