@@ -10,8 +10,36 @@ namespace beamguide::control {
 void BeamPredictor::Observe(double t_s, const Eigen::Vector2d& p_W, bool after_gap) {
   if (after_gap) sightings_.clear();
   sightings_.push_back({t_s, p_W});
-  while (sightings_.size() > 2 && t_s - sightings_.front().t_s > params_.fit_window_s) sightings_.pop_front();
+  if (sightings_.size() == 1) {
+    RebuildMoments();
+  } else {
+    AddMoments(sightings_.back(), 1.0);
+  }
+  while (sightings_.size() > 2 && t_s - sightings_.front().t_s > params_.fit_window_s) {
+    AddMoments(sightings_.front(), -1.0);
+    sightings_.pop_front();
+  }
+  // the origin is the oldest sighting at the last rebuild: rebuilt a window later
+  if (t_s - moments_.origin_s > 2.0 * params_.fit_window_s) RebuildMoments();
   stale_ = true;
+}
+
+void BeamPredictor::AddMoments(const Sighting& s, double sign) {
+  const double u = (s.t_s - moments_.origin_s) / params_.fit_window_s;
+  const Eigen::Vector2d dp = s.p_W - moments_.origin_W;
+  double uk = sign;
+  for (int k = 0; k <= 6; ++k) {
+    moments_.u_pow[k] += uk;
+    if (k <= 3) moments_.u_pow_p[k] += uk * dp;
+    uk *= u;
+  }
+}
+
+void BeamPredictor::RebuildMoments() {
+  moments_ = Moments{};
+  moments_.origin_s = sightings_.front().t_s;
+  moments_.origin_W = sightings_.front().p_W;
+  for (const Sighting& s : sightings_) AddMoments(s, 1.0);
 }
 
 const BeamPredictor::Fit& BeamPredictor::fit() const {
@@ -28,20 +56,35 @@ void BeamPredictor::Refit() const {
   fit_.p0_W = last.p_W;
   const std::size_t n = sightings_.size();
   if (n < 2) return;
-  // least squares in tau = t - t_last: a polynomial of degree up to 3 (a
-  // cubic keeps the jerk of an arc, v w^2, out of the velocity and acceleration)
+  // least squares: a polynomial in u of degree up to 3 (a cubic keeps the
+  // jerk of an arc, v w^2, out of the velocity and acceleration), from its
+  // normal equations; fixed-size, at most 4 x 4
   const int order = static_cast<int>(std::min<std::size_t>(3, n - 1));
-  Eigen::MatrixXd A(static_cast<Eigen::Index>(n), order + 1);
-  Eigen::MatrixXd b(static_cast<Eigen::Index>(n), 2);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double tau = sightings_[i].t_s - last.t_s;
-    const auto r = static_cast<Eigen::Index>(i);
-    for (int k = 0; k <= order; ++k) A(r, k) = std::pow(tau, k);
-    b.row(r) = sightings_[i].p_W.transpose();
+  using Normal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 4, 2>;
+  Normal N(order + 1, order + 1);
+  Rhs r(order + 1, 2);
+  for (int j = 0; j <= order; ++j) {
+    for (int k = 0; k <= order; ++k) N(j, k) = moments_.u_pow[j + k];
+    r.row(j) = moments_.u_pow_p[j].transpose();
   }
-  const Eigen::MatrixXd c = A.colPivHouseholderQr().solve(b);
-  const Eigen::Vector2d v0 = c.row(1).transpose();
-  const Eigen::Vector2d a0 = order >= 2 ? Eigen::Vector2d(2.0 * c.row(2).transpose()) : Eigen::Vector2d::Zero();
+  const Rhs c = N.ldlt().solve(r);
+  // velocity and acceleration at the last sighting, back in seconds
+  const double T = params_.fit_window_s;
+  const double u = (last.t_s - moments_.origin_s) / T;
+  Eigen::Vector2d v0 = Eigen::Vector2d::Zero(), a0 = Eigen::Vector2d::Zero();
+  double u_k1 = 1.0;  // u^(k-1)
+  for (int k = 1; k <= order; ++k) {
+    v0 += k * u_k1 * c.row(k).transpose();
+    u_k1 *= u;
+  }
+  double u_k2 = 1.0;  // u^(k-2)
+  for (int k = 2; k <= order; ++k) {
+    a0 += k * (k - 1) * u_k2 * c.row(k).transpose();
+    u_k2 *= u;
+  }
+  v0 /= T;
+  a0 /= T * T;
   fit_.speed_m_s = v0.norm();
   // below 1 mm/s the heading is noise: the beam stands still
   if (fit_.speed_m_s < 1e-3) {

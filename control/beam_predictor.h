@@ -70,15 +70,33 @@ class BeamPredictor {
 
  private:
   // The fit is made when it is read, not at every sighting: while tracking
-  // the controller sights the beam every tick and never reads it.
+  // with an announced path the controller never reads it. With nothing
+  // announced it is read every tick, so its normal equations are kept as
+  // running sums over the window (O(1) a sighting, no allocation).
   void Refit() const;
 
-  Params params_;
   struct Sighting {
     double t_s;
     Eigen::Vector2d p_W;
   };
+  // Sums over the window of u^k (k = 0..6) and u^k (p - origin_W) (k = 0..3),
+  // u = (t - origin_s) / fit_window_s: scaled so that the cubic's normal
+  // matrix stays well conditioned (u within [0, 2]). Rebuilt from the
+  // sightings whenever the origin falls two windows behind the newest
+  // sighting, which bounds the rounding that adding and removing terms leaves.
+  struct Moments {
+    double origin_s = 0.0;
+    Eigen::Vector2d origin_W = Eigen::Vector2d::Zero();
+    double u_pow[7] = {0, 0, 0, 0, 0, 0, 0};
+    Eigen::Vector2d u_pow_p[4] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                                  Eigen::Vector2d::Zero()};
+  };
+  void AddMoments(const Sighting& s, double sign);
+  void RebuildMoments();
+
+  Params params_;
   std::deque<Sighting> sightings_;
+  Moments moments_;
   mutable Fit fit_;
   mutable bool stale_ = false;  // sightings came since fit_ was made
 };

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 #include <cmath>
+#include <deque>
+#include <random>
 #include <utility>
 
 namespace beamguide::control {
@@ -43,6 +47,45 @@ TEST(BeamPredictor, StopsWhereADecelerationEnds) {
   BeamPredictor up({});
   for (int n = -50; n <= 0; ++n) up.Observe(n * kDt, Eigen::Vector2d(0.0, v0 * n * kDt + 0.25 * n * n * kDt * kDt));
   EXPECT_NEAR(up.Predict(0.1).v_W.y(), v0, 1e-6);
+}
+
+// The running sums give the fit a least-squares solve from scratch (QR on the
+// window's sightings, centred on the last) gives, over 20 s of a noisy,
+// accelerating, turning beam: hundreds of rebuilds and thousands of removals.
+TEST(BeamPredictor, RunningSumsGiveTheFitOfASolveFromScratch) {
+  const BeamPredictor::Params params;
+  BeamPredictor p(params);
+  std::deque<std::pair<double, Eigen::Vector2d>> window;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise_m(0.0, 2e-6);
+  double worst_speed = 0.0, worst_accel = 0.0, worst_curvature = 0.0;
+  for (int n = 0; n < 25000; ++n) {
+    const double t = n * kDt;
+    const double s = 0.05 * t + 0.01 * t * t;  // speeding up along a circle of 0.3 m
+    const Eigen::Vector2d at = Eigen::Vector2d(0.4, 0.6) + 0.3 * Eigen::Vector2d(std::cos(s / 0.3), std::sin(s / 0.3)) +
+                               Eigen::Vector2d(noise_m(rng), noise_m(rng));
+    p.Observe(t, at);
+    window.emplace_back(t, at);
+    while (window.size() > 2 && t - window.front().first > params.fit_window_s) window.pop_front();
+    if (n % 97 != 0 || window.size() < 4) continue;
+    Eigen::MatrixXd A(window.size(), 4), b(window.size(), 2);
+    for (std::size_t i = 0; i < window.size(); ++i) {
+      const double tau = window[i].first - t;
+      for (int k = 0; k < 4; ++k) A(i, k) = std::pow(tau, k);
+      b.row(i) = window[i].second.transpose();
+    }
+    const Eigen::MatrixXd c = A.colPivHouseholderQr().solve(b);
+    const Eigen::Vector2d v0 = c.row(1).transpose(), a0 = 2.0 * c.row(2).transpose();
+    const double speed = v0.norm();
+    worst_speed = std::max(worst_speed, std::fabs(p.fit().speed_m_s - speed));
+    worst_accel = std::max(worst_accel, std::fabs(p.fit().tangential_accel_m_s2 - a0.dot(v0) / speed));
+    const double k = (v0.x() * a0.y() - v0.y() * a0.x()) / std::pow(speed, 3);
+    worst_curvature = std::max(worst_curvature, std::fabs(p.fit().curvature_per_m - std::clamp(k, -200.0, 200.0)));
+  }
+  // rounding only: the two solves differ by ~1e-11 m/s, 1e-9 m/s^2 and 1e-8 /m
+  EXPECT_LT(worst_speed, 1e-10);
+  EXPECT_LT(worst_accel, 1e-8);
+  EXPECT_LT(worst_curvature, 1e-6);
 }
 
 // One sighting: the beam stays where it was seen; a new gap restarts the fit.
