@@ -8,23 +8,22 @@
 namespace beamguide::control {
 
 void BeamPredictor::Observe(double t_s, const Eigen::Vector2d& p_W, bool after_gap) {
-  if (after_gap) sightings_.clear();
-  sightings_.push_back({t_s, p_W});
-  if (sightings_.size() == 1) {
-    RebuildMoments();
-  } else {
-    AddMoments(sightings_.back(), 1.0);
+  if (after_gap) {
+    sightings_.clear();
+    moments_kept_ = false;
   }
+  sightings_.push_back({t_s, p_W});
+  if (moments_kept_) AddMoments(sightings_.back(), 1.0);
   while (sightings_.size() > 2 && t_s - sightings_.front().t_s > params_.fit_window_s) {
-    AddMoments(sightings_.front(), -1.0);
+    if (moments_kept_) AddMoments(sightings_.front(), -1.0);
     sightings_.pop_front();
   }
   // the origin is the oldest sighting at the last rebuild: rebuilt a window later
-  if (t_s - moments_.origin_s > 2.0 * params_.fit_window_s) RebuildMoments();
+  if (moments_kept_ && t_s - moments_.origin_s > 2.0 * params_.fit_window_s) RebuildMoments();
   stale_ = true;
 }
 
-void BeamPredictor::AddMoments(const Sighting& s, double sign) {
+void BeamPredictor::AddMoments(const Sighting& s, double sign) const {
   const double u = (s.t_s - moments_.origin_s) / params_.fit_window_s;
   const Eigen::Vector2d dp = s.p_W - moments_.origin_W;
   double uk = sign;
@@ -35,7 +34,7 @@ void BeamPredictor::AddMoments(const Sighting& s, double sign) {
   }
 }
 
-void BeamPredictor::RebuildMoments() {
+void BeamPredictor::RebuildMoments() const {
   moments_ = Moments{};
   moments_.origin_s = sightings_.front().t_s;
   moments_.origin_W = sightings_.front().p_W;
@@ -49,6 +48,11 @@ const BeamPredictor::Fit& BeamPredictor::fit() const {
 
 void BeamPredictor::Refit() const {
   stale_ = false;
+  if (!moments_kept_) {
+    // first read since the start or a gap: from now on the sums follow every sighting
+    RebuildMoments();
+    moments_kept_ = true;
+  }
   const Sighting& last = sightings_.back();
   fit_ = Fit{};
   fit_.valid = true;

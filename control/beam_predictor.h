@@ -70,9 +70,10 @@ class BeamPredictor {
 
  private:
   // The fit is made when it is read, not at every sighting: while tracking
-  // with an announced path the controller never reads it. With nothing
-  // announced it is read every tick, so its normal equations are kept as
-  // running sums over the window (O(1) a sighting, no allocation).
+  // with an announced path the controller never reads it, and the sums below
+  // are not kept. With nothing announced it is read every tick: from the
+  // first read on, its normal equations are kept as running sums over the
+  // window (O(1) a sighting, no allocation).
   void Refit() const;
 
   struct Sighting {
@@ -91,12 +92,13 @@ class BeamPredictor {
     Eigen::Vector2d u_pow_p[4] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
                                   Eigen::Vector2d::Zero()};
   };
-  void AddMoments(const Sighting& s, double sign);
-  void RebuildMoments();
+  void AddMoments(const Sighting& s, double sign) const;
+  void RebuildMoments() const;
 
   Params params_;
   std::deque<Sighting> sightings_;
-  Moments moments_;
+  mutable Moments moments_;
+  mutable bool moments_kept_ = false;  // moments_ follow the sightings (since the first read)
   mutable Fit fit_;
   mutable bool stale_ = false;  // sightings came since fit_ was made
 };
