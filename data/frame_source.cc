@@ -132,6 +132,27 @@ bool PngHeaderSize(const std::string& path, std::uint32_t& w, std::uint32_t& h) 
   return true;
 }
 
+// The format a file's first bytes announce, of those we read: "png", "tiff",
+// "bmp", "pnm", "jpeg"; "" for anything else. cv::imread picks its decoder by
+// content, not by name, so without this check a file named .tif could reach
+// any decoder this OpenCV has (a DICOM header reaches GDCM, which aborts on a
+// malformed one); the decoders we do not read through are not called at all.
+std::string ImageFormatOf(const std::string& path) {
+  unsigned char b[4] = {0, 0, 0, 0};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(b), sizeof(b));
+  if (in.gcount() < 2) return "";
+  if (HasPngSignature(path)) return "png";
+  if (in.gcount() == 4 && ((b[0] == 'I' && b[1] == 'I' && (b[2] == 42 || b[2] == 43) && b[3] == 0) ||
+                           (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && (b[3] == 42 || b[3] == 43)))) {
+    return "tiff";  // classic (42) or BigTIFF (43), either byte order
+  }
+  if (b[0] == 'B' && b[1] == 'M') return "bmp";
+  if (b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return "pnm";
+  if (in.gcount() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "jpeg";
+  return "";
+}
+
 // Decodes an image file as stored; an empty Mat and `reason` if it cannot or
 // if it is larger than any frame we read. A PNG's size is checked in its header
 // before decoding (its pixels could be gigabytes), and PNG goes through our libpng
@@ -155,8 +176,11 @@ cv::Mat ReadImage(const std::string& path, std::string& reason) {
     reason = std::string("cannot open the file (") + std::strerror(errno) + ")";
     return {};
   }
-  if (HasPngSignature(path)) {
-    return DecodePngFile(path, reason);  // refuses what ImageSizeIsSupported refuses
+  const std::string format = ImageFormatOf(path);
+  if (format == "png") return DecodePngFile(path, reason);  // refuses what ImageSizeIsSupported refuses
+  if (format.empty()) {
+    reason = "not a PNG, TIFF, BMP, PGM/PPM or JPEG file (its first bytes are none of theirs)";
+    return {};
   }
   cv::Mat img;
   LibraryMessageCapture messages;  // OpenCV prints what a bad file does; we say it once

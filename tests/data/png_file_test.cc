@@ -190,6 +190,26 @@ TEST(LibraryMessages, DamagedImagesGiveOneErrorWithTheLibrarysReason) {
   }
 }
 
+// A file that announces none of the formats we read is refused before any decoder
+// sees it. cv::imread picks a decoder by content: this input (found by fuzz_image) is
+// named .tif, but DICM at byte 128 sends it to GDCM, which aborted the process on it.
+TEST(LibraryMessages, AFormatWeDoNotReadReachesNoDecoder) {
+  const std::string dir = FreshDir("png_dicom");
+  static const char kBytes[] =
+      "\x49\x49\x2a\xbe\xdc\x0f\x2d\x4b\x00\x01\x86\xa0\x69\x87\xa5\xc3\xe1\x14\x32\x50\x6e\x8c\xaa\xc8"
+      "\xe6\x19\x37\x55\x73\x91\xaf\xcd\xeb\x09\x00\x00\x01\x03\x00\x01\x00\x00\x00\x5d\x00\x14\x32\x50"
+      "\x6e\x8c\xaa\xc8\xe6\x19\x36\x55\x73\x91\xaf\xcd\xeb\x09\x00\x00\x01\x03\x00\x01\x00\x00\x00\x5d"
+      "\x00\x00\x00\x01\x01\x03\x00\x01\x00\x00\x00\x06\x00\x00\x00\x02\x01\x03\x00\x01\x00\x00\x00\x08"
+      "\x00\x00\x00\x03\x01\x03\x00\x01\x00\x00\x00\x01\x76\x00\x00\x06\x01\x03\x00\x01\x00\x00\x00\x01"
+      "\x00\x00\x00\x11\x01\x04\x00\x01\x44\x49\x43\x4d\x00\x01\x49\x44\x41\x54\x00\x00\x00\x00\x00\x00"
+      "\x00";
+  WriteText(dir + "/dicom.tif", std::string(kBytes, sizeof(kBytes) - 1));
+  std::string printed;
+  const std::string error = ErrorAndStderr(dir + "/dicom.tif", printed);
+  EXPECT_NE(error.find("dicom.tif: not a PNG, TIFF, BMP, PGM/PPM or JPEG file"), std::string::npos) << error;
+  EXPECT_EQ(printed, "");
+}
+
 TEST(LibraryMessages, OtherThreadsAndLaterWritesStillPrint) {
   RouteLibraryMessages();
   ::testing::internal::CaptureStderr();
