@@ -72,9 +72,13 @@ if(BEAMGUIDE_WERROR)
   target_compile_options(beamguide_warnings INTERFACE -Werror)
 endif()
 if(BEAMGUIDE_SANITIZE)
-  # no recovery: the first UBSan report ends the program, so a test fails on it
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  # No recovery: the first UBSan report ends the program, so a test fails on it.
+  # No vptr check: it compares type identities across libraries, and at exit
+  # libproj (which OpenCV loads) releases its own shared_ptr through our
+  # instrumented copy of the inline release function, a report in no code of
+  # ours that no suppression can silence without recovery.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
 endif()
 if(BEAMGUIDE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT BEAMGUIDE_SANITIZE)

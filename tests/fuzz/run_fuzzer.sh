@@ -7,7 +7,7 @@ set -euo pipefail
 fuzzer=$1 seeds=$2 dict=$3 run=$4 seconds=$5
 shift 5
 mkdir -p "$run/corpus"
-export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:suppressions=$(cd "$(dirname "$0")" && pwd)/ubsan.supp}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}"
 # -timeout: one input may take 30 s (a campaign loads its scenarios once per varied
 # value; under ASan on a busy machine that took 10 s); -rss_limit_mb: a
 # reader asked for gigabytes by a header fails here, not on a user's machine
