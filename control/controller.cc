@@ -78,6 +78,7 @@ void Controller::Estimate(const Input& in) {
                   : encoder2_.Angle(encoder2_used_);
   // theta1 from the sighting (no joint-1 encoder)
   if (gated_.valid && gated_.fresh) {
+    last_offset_T_m_ = gated_.offset_T_m;
     theta1_.Anchor(in.beam_W_m, gated_.offset_T_m, q_est_[1]);
     if (supervisor_.mode() == SupervisorMode::kTracking) {
       recovery_.ObserveTracking(in.time_s, in.beam_W_m);  // where it is seen is never needed then
@@ -128,10 +129,25 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     warm_follower_ = false;
   }
   if (law != previous_law_) {
-    if (!(law == ActiveLaw::kEndpoint && previous_law_ == ActiveLaw::kPredict && warm_follower_)) follower_.Reset();
+    // the follower runs on beside the prediction (below): no reset into it, none out of it
+    const bool into_prediction = law == ActiveLaw::kPredict && previous_law_ == ActiveLaw::kEndpoint;
+    const bool back_warm = law == ActiveLaw::kEndpoint && previous_law_ == ActiveLaw::kPredict && warm_follower_;
+    if (!into_prediction && !back_warm) follower_.Reset();
     follower_.SetPreviousOutput(last_motion_);
     joint_.SetPreviousOutput(last_motion_);
     previous_law_ = law;
+    // a coast only for a beam lost near the tool point (a measurement that failed); one
+    // that ran off the sensor needs the joint law's position feedback to be found again
+    coasting_ = into_prediction && warm_follower_ && params_.reacquisition.coast_s > 0.0 &&
+                recovery_.ReadyToTrackNear(last_offset_T_m_);
+    gap_start_s_ = in.time_s;
+  }
+  if (coasting_ && mode == SupervisorMode::kPredicting && !recovery_.MayCoast(in.time_s, gap_start_s_, announced)) {
+    // a long gap, or the beam expected to turn or change speed: the joint law
+    // takes over from what the coast sent
+    coasting_ = false;
+    joint_.SetPreviousOutput(last_motion_);
+    supervisor_.RestartBlend();
   }
   Eigen::Vector2d qd = Eigen::Vector2d::Zero();  // kStop: ramp to rest through the blend
   if (law == ActiveLaw::kEndpoint) {
@@ -152,8 +168,22 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   } else if (law == ActiveLaw::kPredict || law == ActiveLaw::kSearch) {
     const BeamState ref = recovery_.Reference(in.time_s, announced, law, supervisor_.mode());
     out.recovery_ref_W_m = ref.p_W;
-    qd = joint_.Track(ref.p_W, ref.v_W, q).qd_ref_rad_s;  // Eq. (2) with the reference's velocity
-    if (law == ActiveLaw::kPredict && warm_follower_) {
+    if (law == ActiveLaw::kPredict && coasting_) {
+      // Eq. (1) on the predicted velocity and the last offset seen (its share of
+      // the motion, which on a curve is a few mm/s, kept), on the measurement
+      // again once the beam is back
+      EndpointFollower::Input f;
+      f.offset_T_m = gated_.valid ? gated_.offset_T_m : last_offset_T_m_;
+      f.offset_valid = true;
+      f.encoder2_count = encoder2_used_;
+      f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), ref.v_W);
+      const EndpointFollower::Output step = follower_.Step(f);
+      qd = step.qd_motion_rad_s;
+      out.dither_rad_s = step.dither_rad_s;
+    } else {
+      qd = joint_.Track(ref.p_W, ref.v_W, q).qd_ref_rad_s;  // Eq. (2) with the reference's velocity
+    }
+    if (law == ActiveLaw::kPredict && warm_follower_ && !coasting_) {
       // the follower runs beside it without a measurement (its integral
       // held) on the predicted beam velocity; its output is not used
       EndpointFollower::Input f;

@@ -142,6 +142,9 @@ class Controller {
   std::int64_t encoder2_used_ = 0;     // this tick's joint-2 count, as its gate let it through
   ActiveLaw previous_law_;
   bool sensor_started_ = false;  // a first measurement has arrived
+  bool coasting_ = false;     // a short gap: the follower's output is sent, not the joint law's
+  double gap_start_s_ = 0.0;  // when the law left Eq. (1)
+  Eigen::Vector2d last_offset_T_m_ = Eigen::Vector2d::Zero();  // of the last valid fresh measurement
   bool warm_follower_ = true;  // the follower runs beside the prediction: no reset at the return
   Eigen::Vector2d q_hold_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d q_est_ = Eigen::Vector2d::Zero();  // this tick's estimate (theta1, theta2)

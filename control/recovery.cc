@@ -115,6 +115,14 @@ BeamState Recovery::Reference(double t_s, const Announced& a, ActiveLaw law, Sup
   return a.segment ? a.segment->At(t_s) : predictor_.Predict(t_s);
 }
 
+bool Recovery::MayCoast(double t_s, double gap_start_s, const Announced& a) const {
+  if (t_s - gap_start_s >= params_.coast_s) return false;
+  // the expected acceleration, from the velocity 1 ms either side
+  constexpr double kH = 1e-3;
+  const Eigen::Vector2d dv = BeamVelocity(t_s + kH, a) - BeamVelocity(t_s - kH, a);
+  return dv.norm() <= params_.coast_max_accel_m_s2 * 2.0 * kH;
+}
+
 Eigen::Vector2d Recovery::BeamVelocity(double t_s, const Announced& a) const {
   if (a.segment) return a.segment->At(t_s).v_W;
   return predictor_.valid() ? predictor_.Predict(t_s).v_W : Eigen::Vector2d::Zero();

@@ -55,6 +55,17 @@ class Recovery {
     double prediction_horizon_s = 1.0;     // trust the announced segment this long after the last sighting
     double extrapolation_horizon_s = 0.15; // ... and the sightings' extrapolation this long
     double search_wait_s = 1.0;            // at the expected place without the beam this long: search
+    // A gap shorter than this, of a beam last seen within a tenth of the field
+    // of view of the tool point, is bridged by Eq. (1) alone, on the predicted
+    // beam velocity with its integral held (the follower coasts); only a longer
+    // one, or a beam that ran off the sensor, goes to the joint law of Eq. (2). Switching laws for a few
+    // milliseconds cost more than the gap: the joint law works in the frame of
+    // the coarse theta2, a few tenths of a millimetre from the follower's.
+    double coast_s = 0.1;
+    // ... and only while the beam is expected to move at constant velocity: on
+    // a curve or a speed ramp the drives' speed loops lag the command, which
+    // only the joint law's position feedback makes up while nothing is seen
+    double coast_max_accel_m_s2 = 0.05;
     BeamPredictor::Params predictor;
     SearchPattern::Params search;
 
@@ -63,6 +74,8 @@ class Recovery {
       v("prediction_horizon_s", prediction_horizon_s);
       v("extrapolation_horizon_s", extrapolation_horizon_s);
       v("search_wait_s", search_wait_s);
+      v("coast_s", coast_s);
+      v("coast_max_accel_m_s2", coast_max_accel_m_s2);
       v.Child("predictor", predictor);
       v.Child("search", search);
     }
@@ -70,6 +83,8 @@ class Recovery {
       RequireNonNegative(prediction_horizon_s, "reacquisition.prediction_horizon_s");
       RequireNonNegative(extrapolation_horizon_s, "reacquisition.extrapolation_horizon_s");
       RequireNonNegative(search_wait_s, "reacquisition.search_wait_s");
+      RequireNonNegative(coast_s, "reacquisition.coast_s");
+      RequireNonNegative(coast_max_accel_m_s2, "reacquisition.coast_max_accel_m_s2");
       predictor.Validate();
       search.Validate();
     }
@@ -99,6 +114,9 @@ class Recovery {
   BeamState Reference(double t_s, const Announced& a, ActiveLaw law, SupervisorMode mode) const;
   // Where kFallback heads: the announced target, or what replaces it.
   Eigen::Vector2d HeadingTarget(const Announced& a) const;
+  // Whether the follower may coast through the gap at time t: the beam expected
+  // to move at constant velocity (coast_max_accel_m_s2), within coast_s of the loss.
+  bool MayCoast(double t_s, double gap_start_s, const Announced& a) const;
   // The beam's velocity now as the controller knows it (feed-forward with
   // nothing announced): the segment's, else extrapolated, else zero.
   Eigen::Vector2d BeamVelocity(double t_s, const Announced& a) const;
@@ -107,9 +125,9 @@ class Recovery {
   // search, which is first brought within a tenth of the field of view of
   // the tool point (at the search's speed a spot seen at the edge would be
   // lost again by the follower's first move).
-  bool ReadyToTrack(const Eigen::Vector2d& offset_T_m) const {
-    return !searched_ || offset_T_m.norm() <= 0.1 * sensor_.fov_m;
-  }
+  bool ReadyToTrack(const Eigen::Vector2d& offset_T_m) const { return !searched_ || ReadyToTrackNear(offset_T_m); }
+  // The spot within a tenth of the field of view of the tool point.
+  bool ReadyToTrackNear(const Eigen::Vector2d& offset_T_m) const { return offset_T_m.norm() <= 0.1 * sensor_.fov_m; }
 
   const BeamPredictor& predictor() const { return predictor_; }
   const SearchPattern& search() const { return search_; }

@@ -90,6 +90,9 @@ class Supervisor {
 
   // Passes the active law's output through the bumpless blend; returns what to send.
   Eigen::Vector2d Blend(double time_s, const Eigen::Vector2d& law_output_rad_s);
+  // The active law's output changes source without a change of mode (a coast
+  // that ends): the next Blend() fades from what was sent, as at a law switch.
+  void RestartBlend() { law_changed_ = true; }
 
   const std::vector<SupervisorEvent>& events() const { return events_; }
   // Consecutive misses, hits, and when the beam was lost (NaN if never).

@@ -89,8 +89,13 @@ TEST(Faults, DroppedFramesGoStaleThenThePredictionBridges) {
   EXPECT_TRUE(o.left_tracking);
   EXPECT_GE(o.tracking_again_s, 1.06);
   EXPECT_LT(o.tracking_again_s, 1.06 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.6);   // measured 0.38
+  // the follower coasts through: no hand-over to the joint law and back, which
+  // cost 0.55 mm here (reacquisition.coast_s=0)
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.014
   EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);  // measured 0.016
+  const Outcome switched = RunWithFault("{kind: frame_drop, start_s: 1.0, end_s: 1.06}",
+                                        {"controller.reacquisition.coast_s=0"}, 1.0, 1.06);
+  EXPECT_GT(switched.MaxErrorMm(1.0, 1.6), 10 * o.MaxErrorMm(1.0, 1.6));
 }
 
 // 20 ms late for 0.1 s: late frames are stale on arrival and never steer
@@ -100,7 +105,7 @@ TEST(Faults, ALatencySpikeIsBridgedLikeADrop) {
   EXPECT_TRUE(Has(o.rejected, "stale"));
   EXPECT_GE(o.tracking_again_s, 1.1);
   EXPECT_LT(o.tracking_again_s, 1.1 + 0.03);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.7);   // measured 0.46
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.012 (0.75 with coast_s=0)
   EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);  // measured 0.016
 }
 
@@ -127,8 +132,8 @@ TEST(Faults, NanMeasurementsNeverReachTheLaw) {
   EXPECT_TRUE(Has(o.rejected, "non-finite"));
   EXPECT_GE(o.r.measurements_rejected, 12);
   EXPECT_LT(o.tracking_again_s, 1.01 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.8);   // measured 0.51
-  EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.04);  // measured 0.022
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.012 (0.49 with coast_s=0)
+  EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);  // measured 0.016
 }
 
 // saturated frames for 10 ms: no centre, misses; the loss law bridges them
@@ -137,13 +142,12 @@ TEST(Faults, SaturatedFramesAreMisses) {
   EXPECT_TRUE(o.commands_ok);
   EXPECT_TRUE(o.left_tracking);
   EXPECT_LT(o.tracking_again_s, 1.01 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.05);  // measured 0.021
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.015
 }
 
 // a frozen image for 50 ms: the repeated centre is found out after a few
-// frames and the arm follows the prediction; with the check off, Eq. (1)
-// steers on the frozen offset (here, with the announced velocity as feed
-// forward, that costs less: 0.02 mm against 0.17 mm, docs/faults.md)
+// frames and the follower coasts on the prediction; with the check off, Eq. (1)
+// steers on the frozen offset (docs/faults.md)
 TEST(Faults, AFrozenImageIsFoundOut) {
   const std::string fault = "{kind: frozen_frame, start_s: 1.0, end_s: 1.05}";
   const Outcome o = RunWithFault(fault, {}, 1.0, 1.05);
@@ -151,7 +155,7 @@ TEST(Faults, AFrozenImageIsFoundOut) {
   EXPECT_TRUE(Has(o.rejected, "frozen"));
   EXPECT_TRUE(o.left_tracking);
   EXPECT_LT(o.tracking_again_s, 1.05 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.3);   // measured 0.17
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.015
   EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);
   const Outcome blind = RunWithFault(fault, {"controller.gate.frozen_after_frames=0"}, 1.0, 1.05);
   EXPECT_FALSE(blind.left_tracking);
