@@ -178,6 +178,29 @@ TEST(Reacquisition, LossesDuringAVelocityStepAndAtACorner) {
   }
 }
 
+// A short cut on a straight line is coasted by Eq. (1) (no hand-over to the joint
+// law and back); one on a curve is not: there the drives' speed loops lag, and only
+// the joint law's position feedback makes that up while the beam is unseen.
+TEST(Reacquisition, AStraightCutIsCoastedACurveIsNot) {
+  const auto worst = [](const std::string& file, const std::vector<std::string>& set) {
+    const LoopRun run = RunFile(file, set);
+    const std::vector<Gap> gaps = Gaps(run.result);
+    return gaps.empty() ? -1.0 : gaps[0].worst_mm;
+  };
+  const double line = worst("tracking_loss.yaml", {});
+  const double line_switched = worst("tracking_loss.yaml", {"controller.reacquisition.coast_s=0"});
+  Print("straight cut, coasted", line, "mm");
+  Print("straight cut, joint law", line_switched, "mm");
+  EXPECT_LT(line, 0.03);  // measured 0.017
+  EXPECT_GT(line_switched, 5 * line);
+  const double curve = worst("circle_one_gap.yaml", {});
+  const double curve_coasted = worst("circle_one_gap.yaml", {"controller.reacquisition.coast_max_accel_m_s2=100"});
+  Print("0.1 s cut on a circle, joint law", curve, "mm");
+  Print("0.1 s cut on a circle, coasted", curve_coasted, "mm");
+  EXPECT_LT(curve, 0.15);  // measured 0.06
+  EXPECT_GT(curve_coasted, 3 * curve);
+}
+
 // The paper's own case keeps its numbers: the new levels add, they do not change it.
 TEST(Reacquisition, ThePaperCaseIsUnchanged) {
   const LoopRun run = RunFile("reacquisition.yaml");
