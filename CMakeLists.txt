@@ -132,6 +132,12 @@ function(beamguide_module name export_name)
     $<BUILD_INTERFACE:${BEAMGUIDE_BUILD_INCLUDE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE} beamguide_warnings)
+  # gcc lets no call to an exported function inside a shared library be inlined
+  # (another library could interpose it); we never interpose ours, and the control
+  # tick is made of such small calls (sin/cos table, gates, limits)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${name} PRIVATE -fno-semantic-interposition)
+  endif()
   set(BEAMGUIDE_EXPORTED_TARGETS ${BEAMGUIDE_EXPORTED_TARGETS} ${name} CACHE INTERNAL "")
 endfunction()
 
