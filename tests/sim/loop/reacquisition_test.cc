@@ -182,23 +182,27 @@ TEST(Reacquisition, LossesDuringAVelocityStepAndAtACorner) {
 // law and back); one on a curve is not: there the drives' speed loops lag, and only
 // the joint law's position feedback makes that up while the beam is unseen.
 TEST(Reacquisition, AStraightCutIsCoastedACurveIsNot) {
-  const auto worst = [](const std::string& file, const std::vector<std::string>& set) {
-    const LoopRun run = RunFile(file, set);
-    const std::vector<Gap> gaps = Gaps(run.result);
-    return gaps.empty() ? -1.0 : gaps[0].worst_mm;
+  const struct {
+    const char* what;
+    const char* file;
+    const char* other_choice;  // the law the default does not take here
+    double bound_mm;           // the default's worst error (measured 0.017 and 0.06 mm)
+    double other_factor;       // how much worse the other choice is, at least
+  } cases[] = {
+      {"straight cut (coasted; other: joint law)", "tracking_loss.yaml", "controller.reacquisition.coast_s=0", 0.03, 5},
+      {"0.1 s cut on a circle (joint law; other: coasted)", "circle_one_gap.yaml",
+       "controller.reacquisition.coast_max_accel_m_s2=100", 0.15, 3},
   };
-  const double line = worst("tracking_loss.yaml", {});
-  const double line_switched = worst("tracking_loss.yaml", {"controller.reacquisition.coast_s=0"});
-  Print("straight cut, coasted", line, "mm");
-  Print("straight cut, joint law", line_switched, "mm");
-  EXPECT_LT(line, 0.03);  // measured 0.017
-  EXPECT_GT(line_switched, 5 * line);
-  const double curve = worst("circle_one_gap.yaml", {});
-  const double curve_coasted = worst("circle_one_gap.yaml", {"controller.reacquisition.coast_max_accel_m_s2=100"});
-  Print("0.1 s cut on a circle, joint law", curve, "mm");
-  Print("0.1 s cut on a circle, coasted", curve_coasted, "mm");
-  EXPECT_LT(curve, 0.15);  // measured 0.06
-  EXPECT_GT(curve_coasted, 3 * curve);
+  for (const auto& c : cases) {
+    const std::vector<Gap> chosen = Gaps(RunFile(c.file).result);
+    const std::vector<Gap> other = Gaps(RunFile(c.file, {c.other_choice}).result);
+    ASSERT_FALSE(chosen.empty() || other.empty()) << c.file;
+    std::printf("  %s:\n", c.what);
+    Print("worst error, default", chosen[0].worst_mm, "mm");
+    Print("worst error, the other choice", other[0].worst_mm, "mm");
+    EXPECT_LT(chosen[0].worst_mm, c.bound_mm) << c.file;
+    EXPECT_GT(other[0].worst_mm, c.other_factor * chosen[0].worst_mm) << c.file;
+  }
 }
 
 // The paper's own case keeps its numbers: the new levels add, they do not change it.
