@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "beamguide/common/errors.h"
 #include "beamguide/control/sincos_table.h"
@@ -23,6 +24,9 @@ void Controller::Params::Validate() const {
 }
 
 namespace {
+
+// a constant, not std::nan(""), which parses its string at every call (every tick here)
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // three frames of the sensor, but never less than two control ticks
 double StaleAfter(const SensorGateParams& g, const SensorModel& sensor, const NominalModel& model) {
@@ -113,7 +117,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   if (sensor_started_) supervisor_.Update(in.time_s, gated_.valid, gated_.valid && recovery_.ReadyToTrack(gated_.offset_T_m));
   // the tip in W only where the plan reads it (not while tracking: no trigonometry then)
   const Eigen::Vector2d tip_W =
-      Recovering(supervisor_.mode()) ? ForwardKinematics(model_.geometry, q) : Eigen::Vector2d::Constant(std::nan(""));
+      Recovering(supervisor_.mode()) ? ForwardKinematics(model_.geometry, q) : Eigen::Vector2d::Constant(kNaN);
   recovery_.Plan(in.time_s, announced, tip_W, supervisor_);
   // the active law; a new law continues from the motion that was sent
   const ActiveLaw law = supervisor_.law();

@@ -1,9 +1,15 @@
 #include "beamguide/control/recovery.h"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace beamguide::control {
+
+namespace {
+// a constant, not std::nan(""), which parses its string at every call (every tick here)
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 namespace {
 std::string Fixed(double value, const char* format) {
@@ -28,7 +34,7 @@ void Recovery::Observe(double t_s, const Eigen::Vector2d& p_W, const Eigen::Vect
 }
 
 void Recovery::ObserveTracking(double t_s, const Eigen::Vector2d& p_W) {
-  Observe(t_s, p_W, Eigen::Vector2d::Constant(std::nan("")));  // NaN: never read (see the header)
+  Observe(t_s, p_W, Eigen::Vector2d::Constant(kNaN));  // NaN: never read (see the header)
 }
 
 bool Recovery::CanPredict(const Announced& a) const {
@@ -46,7 +52,7 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
   const SupervisorMode mode = sup.mode();
   if (mode == SupervisorMode::kTracking) {
     in_gap_ = sighted_in_gap_ = searched_ = false;
-    arrived_s_ = std::nan("");
+    arrived_s_ = kNaN;
     return;
   }
   if (!Recovering(mode)) return;
@@ -59,7 +65,7 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
                   a.segment ? "along the announced segment" : "from the last sightings");
       } else {
         hold_W_ = predictor_.valid() ? predictor_.last_sighting_W() : tip_W;
-        arrived_s_ = std::nan("");
+        arrived_s_ = kNaN;
         sup.Enter(t_s, SupervisorMode::kHeadingToTarget,
                   IsAnnounced(a.target_W) && !(searched_ && sighted_in_gap_) ? "to the announced final location"
                                                                            : "to the last sighting");
@@ -68,7 +74,7 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
     case SupervisorMode::kPredicting:
       if (since_sighting >= Horizon(a)) {
         hold_W_ = Reference(t_s, a, ActiveLaw::kPredict, mode).p_W;
-        arrived_s_ = std::nan("");
+        arrived_s_ = kNaN;
         sup.Enter(t_s, SupervisorMode::kHeadingToTarget,
                   "prediction horizon " + Fixed(Horizon(a), "%.3g") + " s passed: " +
                       (IsAnnounced(a.target_W) ? "to the announced final location" : "to the last prediction"));
@@ -77,7 +83,7 @@ void Recovery::Plan(double t_s, const Announced& a, const Eigen::Vector2d& tip_W
     case SupervisorMode::kHeadingToTarget: {
       const Eigen::Vector2d target = HeadingTarget(a);
       if ((tip_W - target).norm() > 0.25 * sensor_.fov_m) {
-        arrived_s_ = std::nan("");
+        arrived_s_ = kNaN;
       } else if (std::isnan(arrived_s_)) {
         arrived_s_ = t_s;
       } else if (t_s - arrived_s_ >= params_.search_wait_s) {
