@@ -45,7 +45,7 @@ find_package(PkgConfig REQUIRED)
 # found through pkg-config and defines BT_USE_DOUBLE_PRECISION.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(PNG REQUIRED)  # data/png_file.cc: PNG frames with libpng's messages kept
-pkg_check_modules(AVUTIL IMPORTED_TARGET libavutil)  # optional: FFmpeg's messages in our errors
+pkg_check_modules(AVUTIL REQUIRED IMPORTED_TARGET libavutil)  # FFmpeg's messages in our errors
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -133,22 +133,25 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     warm_follower_ = false;
   }
   if (law != previous_law_) {
-    // the follower runs on beside the prediction (below): no reset into it, none out of it
     const bool into_prediction = law == ActiveLaw::kPredict && previous_law_ == ActiveLaw::kEndpoint;
-    const bool back_warm = law == ActiveLaw::kEndpoint && previous_law_ == ActiveLaw::kPredict && warm_follower_;
-    if (!into_prediction && !back_warm) follower_.Reset();
-    follower_.SetPreviousOutput(last_motion_);
-    joint_.SetPreviousOutput(last_motion_);
-    previous_law_ = law;
     // a coast only for a beam lost near the tool point (a measurement that failed); one
     // that ran off the sensor needs the joint law's position feedback to be found again
     coasting_ = into_prediction && warm_follower_ && params_.reacquisition.coast_s > 0.0 &&
                 recovery_.ReadyToTrackNear(last_offset_T_m_);
     gap_start_s_ = in.time_s;
+    // the follower goes on through a coast and is not reset when the beam comes back
+    // after a prediction; otherwise (a beam that ran off, its integral likely wound up)
+    // it starts over
+    const bool back_warm = law == ActiveLaw::kEndpoint && previous_law_ == ActiveLaw::kPredict && warm_follower_;
+    if (!coasting_ && !back_warm) follower_.Reset();
+    follower_.SetPreviousOutput(last_motion_);
+    joint_.SetPreviousOutput(last_motion_);
+    previous_law_ = law;
   }
-  if (coasting_ && mode == SupervisorMode::kPredicting && !recovery_.MayCoast(in.time_s, gap_start_s_, announced)) {
-    // a long gap, or the beam expected to turn or change speed: the joint law
-    // takes over from what the coast sent
+  // the coast ends with its time, when the beam is expected to turn or change speed, or
+  // when the last sighting (one after a failed re-acquisition) is no longer near the tool point
+  if (coasting_ && mode == SupervisorMode::kPredicting &&
+      (!recovery_.MayCoast(in.time_s, gap_start_s_, announced) || !recovery_.ReadyToTrackNear(last_offset_T_m_))) {
     coasting_ = false;
     joint_.SetPreviousOutput(last_motion_);
     supervisor_.RestartBlend();
@@ -179,6 +182,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
       EndpointFollower::Input f;
       f.offset_T_m = gated_.valid ? gated_.offset_T_m : last_offset_T_m_;
       f.offset_valid = true;
+      f.integrate = gated_.valid;  // the held offset steers, it is not integrated
       f.encoder2_count = encoder2_used_;
       f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), ref.v_W);
       const EndpointFollower::Output step = follower_.Step(f);

@@ -159,7 +159,7 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   out.dither_rad_s = ramp * TableSinCos(2.0 * M_PI * p.dither_hz * elapsed_s).sin * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
 
   // integrate the error unless the output is limited (anti-windup)
-  if (in.offset_valid && !limited.speed_limited && !limited.accel_limited) {
+  if (in.offset_valid && in.integrate && !limited.speed_limited && !limited.accel_limited) {
     integral_m_ += e * model_.period_s;
     for (int i = 0; i < 2; ++i) {
       integral_m_[i] = ki[i] > 0.0 ? std::clamp(integral_m_[i], -integral_bound_m_[i], integral_bound_m_[i]) : 0.0;

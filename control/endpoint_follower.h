@@ -139,6 +139,7 @@ class EndpointFollower {
   struct Input {
     Eigen::Vector2d offset_T_m = Eigen::Vector2d::Zero();  // spot minus tool point, in T
     bool offset_valid = true;            // false: hold the integral, use zero error
+    bool integrate = true;               // false: hold the integral (an offset held over a gap)
     std::int64_t encoder2_count = 0;
     Eigen::Vector2d beam_velocity_T_m_s = Eigen::Vector2d::Zero();  // announced, rotated into T
   };

@@ -6,7 +6,4 @@ beamguide_module(beamguide_data data
   PUBLIC beamguide_common beamguide_vision opencv_core yaml-cpp
   PRIVATE ${OpenCV_LIBS} Threads::Threads ZLIB::ZLIB PNG::PNG)
 # FFmpeg's messages about a bad video go into our error (library_messages.cc)
-if(TARGET PkgConfig::AVUTIL)
-  target_link_libraries(beamguide_data PRIVATE PkgConfig::AVUTIL)
-  target_compile_definitions(beamguide_data PRIVATE BEAMGUIDE_HAVE_AVUTIL)
-endif()
+target_link_libraries(beamguide_data PRIVATE PkgConfig::AVUTIL)

@@ -148,7 +148,8 @@ std::string ImageFormatOf(const std::string& path) {
     return "tiff";  // classic (42) or BigTIFF (43), either byte order
   }
   if (b[0] == 'B' && b[1] == 'M') return "bmp";
-  if (b[0] == 'P' && b[1] >= '1' && b[1] <= '6') return "pnm";
+  // as OpenCV's PNM reader: white space after the magic, else it passes the file on
+  if (in.gcount() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2])) return "pnm";
   if (in.gcount() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "jpeg";
   return "";
 }
@@ -548,17 +549,20 @@ class VideoSource final : public FrameSource {
  public:
   VideoSource(const std::string& path, const ReadOptions& options) {
     options_ = options;
-    LibraryMessageCapture messages;  // what FFmpeg says about a bad file goes into our error
-    // FFmpeg when this OpenCV has it (the other backends print noise on bad files)
-    if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) {
-      capture_.open(path, cv::CAP_FFMPEG);
-    } else {
-      capture_.open(path, cv::CAP_ANY);
+    std::string said;
+    {
+      LibraryMessageCapture messages;  // what FFmpeg says about a bad file goes into our error
+      // FFmpeg when this OpenCV has it (the other backends print noise on bad files)
+      if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) {
+        capture_.open(path, cv::CAP_FFMPEG);
+      } else {
+        capture_.open(path, cv::CAP_ANY);
+      }
+      said = messages.Summary();
     }
     info_.kind = "video";
     info_.path = path;
     if (!capture_.isOpened()) {
-      const std::string said = messages.Summary();
       throw InputError(path + ": cannot open as a video (nor is it an image or dataset)" +
                        (said.empty() ? "" : ": " + said));
     }
@@ -590,10 +594,16 @@ class VideoSource final : public FrameSource {
     for (;;) {
       cv::Mat raw;
       std::string said;
+      bool read = false;
       {
         LibraryMessageCapture messages;
-        if (!capture_.read(raw) || raw.empty()) return false;
+        read = capture_.read(raw) && !raw.empty();
         said = messages.Summary();
+      }
+      if (!read) {
+        // the end, or a video cut short: then what the decoder said is the reason
+        if (!said.empty()) Warn(info_.path + ": no frame after frame " + std::to_string(index_ - 1) + ": " + said);
+        return false;
       }
       const std::int64_t index = index_++;
       // FFmpeg conceals a damaged frame and says so: the frame is still read

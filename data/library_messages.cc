@@ -7,11 +7,9 @@
 #include <mutex>
 #include <streambuf>
 
-#ifdef BEAMGUIDE_HAVE_AVUTIL
 extern "C" {
 #include <libavutil/log.h>
 }
-#endif
 
 namespace beamguide::data {
 
@@ -48,7 +46,6 @@ class RoutingBuf final : public std::streambuf {
   std::streambuf* out_;
 };
 
-#ifdef BEAMGUIDE_HAVE_AVUTIL
 void OnFfmpegLog(void* avcl, int level, const char* fmt, va_list args) {
   if (!t_kept) {
     av_log_default_callback(avcl, level, fmt, args);
@@ -60,7 +57,6 @@ void OnFfmpegLog(void* avcl, int level, const char* fmt, va_list args) {
   av_log_format_line(avcl, level, fmt, args, line, sizeof(line), &prefix);
   t_kept->append(line);
 }
-#endif
 
 }  // namespace
 
@@ -70,9 +66,7 @@ void RouteLibraryMessages() {
     // never destroyed: std::cerr may be written to until the very end of the program
     static RoutingBuf* routing = new RoutingBuf(std::cerr.rdbuf());
     std::cerr.rdbuf(routing);
-#ifdef BEAMGUIDE_HAVE_AVUTIL
     av_log_set_callback(OnFfmpegLog);
-#endif
   });
 }
 

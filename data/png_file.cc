@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -53,7 +54,9 @@ bool ReadHeader(png_structp png, png_infop info, std::FILE* file, PngHeader& hea
 bool ReadRows(png_structp png, png_infop info, const PngHeader& header, int channels, png_bytep* rows,
               std::size_t row_bytes) {
   if (setjmp(png_jmpbuf(png))) return false;
-  if (header.bit_depth == 16) png_set_swap(png);
+  const std::uint16_t one = 1;
+  const bool little_endian = *reinterpret_cast<const unsigned char*>(&one) == 1;
+  if (header.bit_depth == 16 && little_endian) png_set_swap(png);
   if (channels < 4) {
     png_set_strip_alpha(png);
   } else {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <iostream>
 #include <thread>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -104,12 +105,14 @@ TEST(PngFile, EveryLayoutDecodesAsOpenCvDecodesIt) {
       {"grey8_trns", PNG_COLOR_TYPE_GRAY, 8, false, true},
       {"grey16", PNG_COLOR_TYPE_GRAY, 16, false, false},
       {"grey16_interlaced", PNG_COLOR_TYPE_GRAY, 16, true, false},
+      {"grey16_trns", PNG_COLOR_TYPE_GRAY, 16, false, true},
       {"grey_alpha8", PNG_COLOR_TYPE_GRAY_ALPHA, 8, false, false},
       {"grey_alpha16", PNG_COLOR_TYPE_GRAY_ALPHA, 16, false, false},
       {"rgb8", PNG_COLOR_TYPE_RGB, 8, false, false},
       {"rgb8_interlaced", PNG_COLOR_TYPE_RGB, 8, true, false},
       {"rgb8_trns", PNG_COLOR_TYPE_RGB, 8, false, true},
       {"rgb16", PNG_COLOR_TYPE_RGB, 16, false, false},
+      {"rgb16_trns", PNG_COLOR_TYPE_RGB, 16, false, true},
       {"rgba8", PNG_COLOR_TYPE_RGB_ALPHA, 8, false, false},
       {"rgba16", PNG_COLOR_TYPE_RGB_ALPHA, 16, false, false},
       {"palette1", PNG_COLOR_TYPE_PALETTE, 1, false, false},
@@ -160,7 +163,9 @@ TEST(LibraryMessages, DamagedImagesGiveOneErrorWithTheLibrarysReason) {
   const std::string good = ReadText(dir + "/good.png");
   WriteText(dir + "/truncated.png", good.substr(0, good.size() / 2));
   std::string flipped = good;
-  flipped[40] = static_cast<char>(flipped[40] ^ 0x5a);  // inside the first IDAT: its CRC no longer holds
+  // the signature (8 bytes) and IHDR (25) come first: byte 50 is inside the IDAT's data,
+  // whose CRC then no longer holds
+  flipped[50] = static_cast<char>(flipped[50] ^ 0x5a);
   WriteText(dir + "/flipped.png", flipped);
   // a TIFF and a BMP cut short: OpenCV's reader prints "imread_(...): can't read ..." itself
   const cv::Mat img(20, 30, CV_8UC1, cv::Scalar(9));
@@ -203,11 +208,18 @@ TEST(LibraryMessages, AFormatWeDoNotReadReachesNoDecoder) {
       "\x00\x00\x00\x03\x01\x03\x00\x01\x00\x00\x00\x01\x76\x00\x00\x06\x01\x03\x00\x01\x00\x00\x00\x01"
       "\x00\x00\x00\x11\x01\x04\x00\x01\x44\x49\x43\x4d\x00\x01\x49\x44\x41\x54\x00\x00\x00\x00\x00\x00"
       "\x00";
-  WriteText(dir + "/dicom.tif", std::string(kBytes, sizeof(kBytes) - 1));
-  std::string printed;
-  const std::string error = ErrorAndStderr(dir + "/dicom.tif", printed);
-  EXPECT_NE(error.find("dicom.tif: not a PNG, TIFF, BMP, PGM/PPM or JPEG file"), std::string::npos) << error;
-  EXPECT_EQ(printed, "");
+  const std::string bytes(kBytes, sizeof(kBytes) - 1);
+  // the same behind "P5" and a byte that is not white space: OpenCV's PNM reader
+  // passes such a file on to the next decoder
+  const std::string behind_pnm = "P5" + std::string(1, '\0') + bytes.substr(3);
+  for (const auto& [name, content] : {std::pair{"dicom.tif", bytes}, std::pair{"dicom.pgm", behind_pnm}}) {
+    WriteText(dir + "/" + name, content);
+    std::string printed;
+    const std::string error = ErrorAndStderr(dir + "/" + name, printed);
+    EXPECT_NE(error.find(std::string(name) + ": not a PNG, TIFF, BMP, PGM/PPM or JPEG file"), std::string::npos)
+        << error;
+    EXPECT_EQ(printed, "");
+  }
 }
 
 TEST(LibraryMessages, OtherThreadsAndLaterWritesStillPrint) {
