@@ -116,42 +116,56 @@ std::string SupportedSizeText() {
          " pixels";
 }
 
-// The size a PNG file's header claims, from its first 24 bytes; false if it is not a PNG.
-bool PngHeaderSize(const std::string& path, std::uint32_t& w, std::uint32_t& h) {
-  unsigned char b[24];
-  std::ifstream in(path, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(b), sizeof(b))) return false;
-  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (std::memcmp(b, kSignature, 8) != 0 || std::memcmp(b + 12, "IHDR", 4) != 0) return false;
-  auto be32 = [&](int at) {
-    return static_cast<std::uint32_t>(b[at]) << 24 | static_cast<std::uint32_t>(b[at + 1]) << 16 |
-           static_cast<std::uint32_t>(b[at + 2]) << 8 | static_cast<std::uint32_t>(b[at + 3]);
-  };
-  w = be32(16);
-  h = be32(20);
+// A file's first bytes, read once for every check on them below.
+struct FileHead {
+  unsigned char b[24] = {0};
+  std::size_t n = 0;  // bytes read (fewer in a short file)
+};
+
+// false (with errno set) if the file cannot be opened
+bool ReadHead(const std::string& path, FileHead& head) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  head.n = std::fread(head.b, 1, sizeof(head.b), f);
+  std::fclose(f);
   return true;
 }
 
-// The format a file's first bytes announce, of those we read: "png", "tiff",
-// "bmp", "pnm", "jpeg"; "" for anything else. cv::imread picks its decoder by
-// content, not by name, so without this check a file named .tif could reach
-// any decoder this OpenCV has (a DICOM header reaches GDCM, which aborts on a
+bool IsPng(const FileHead& h) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return h.n >= 8 && std::memcmp(h.b, kSignature, 8) == 0;
+}
+
+// The size a PNG file's header claims, from its first 24 bytes; false if it is not a PNG.
+bool PngHeaderSize(const FileHead& h, std::uint32_t& w, std::uint32_t& height) {
+  if (h.n < 24 || !IsPng(h) || std::memcmp(h.b + 12, "IHDR", 4) != 0) return false;
+  auto be32 = [&](int at) {
+    return static_cast<std::uint32_t>(h.b[at]) << 24 | static_cast<std::uint32_t>(h.b[at + 1]) << 16 |
+           static_cast<std::uint32_t>(h.b[at + 2]) << 8 | static_cast<std::uint32_t>(h.b[at + 3]);
+  };
+  w = be32(16);
+  height = be32(20);
+  return true;
+}
+
+enum class ImageFormat { kNone, kPng, kTiff, kBmp, kPnm, kJpeg };
+
+// The format a file's first bytes announce, of those we read. cv::imread picks its
+// decoder by content, not by name, so without this check a file named .tif could
+// reach any decoder this OpenCV has (a DICOM header reaches GDCM, which aborts on a
 // malformed one); the decoders we do not read through are not called at all.
-std::string ImageFormatOf(const std::string& path) {
-  unsigned char b[4] = {0, 0, 0, 0};
-  std::ifstream in(path, std::ios::binary);
-  in.read(reinterpret_cast<char*>(b), sizeof(b));
-  if (in.gcount() < 2) return "";
-  if (HasPngSignature(path)) return "png";
-  if (in.gcount() == 4 && ((b[0] == 'I' && b[1] == 'I' && (b[2] == 42 || b[2] == 43) && b[3] == 0) ||
-                           (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && (b[3] == 42 || b[3] == 43)))) {
-    return "tiff";  // classic (42) or BigTIFF (43), either byte order
+ImageFormat ImageFormatOf(const FileHead& h) {
+  const unsigned char* b = h.b;
+  if (IsPng(h)) return ImageFormat::kPng;
+  if (h.n >= 4 && ((b[0] == 'I' && b[1] == 'I' && (b[2] == 42 || b[2] == 43) && b[3] == 0) ||
+                   (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && (b[3] == 42 || b[3] == 43)))) {
+    return ImageFormat::kTiff;  // classic (42) or BigTIFF (43), either byte order
   }
-  if (b[0] == 'B' && b[1] == 'M') return "bmp";
+  if (h.n >= 2 && b[0] == 'B' && b[1] == 'M') return ImageFormat::kBmp;
   // as OpenCV's PNM reader: white space after the magic, else it passes the file on
-  if (in.gcount() >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2])) return "pnm";
-  if (in.gcount() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return "jpeg";
-  return "";
+  if (h.n >= 3 && b[0] == 'P' && b[1] >= '1' && b[1] <= '6' && std::isspace(b[2])) return ImageFormat::kPnm;
+  if (h.n >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF) return ImageFormat::kJpeg;
+  return ImageFormat::kNone;
 }
 
 // Decodes an image file as stored; an empty Mat and `reason` if it cannot or
@@ -159,27 +173,26 @@ std::string ImageFormatOf(const std::string& path) {
 // before decoding (its pixels could be gigabytes), and PNG goes through our libpng
 // reader, which keeps libpng's messages; OpenCV refuses other huge files by throwing.
 cv::Mat ReadImage(const std::string& path, std::string& reason) {
-  std::uint32_t w = 0, h = 0;
-  if (PngHeaderSize(path, w, h) && !vision::ImageSizeIsSupported(w, h)) {
-    reason = "the PNG header claims " + SizeText(static_cast<long long>(w), static_cast<long long>(h)) +
-             " pixels, beyond the supported " + SupportedSizeText();
-    return {};
-  }
   // a file that cannot be opened (permissions, a folder) is not a corrupt image
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     reason = "is a folder, not an image file";
     return {};
   }
-  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-    std::fclose(f);
-  } else {
+  FileHead head;
+  if (!ReadHead(path, head)) {
     reason = std::string("cannot open the file (") + std::strerror(errno) + ")";
     return {};
   }
-  const std::string format = ImageFormatOf(path);
-  if (format == "png") return DecodePngFile(path, reason);  // refuses what ImageSizeIsSupported refuses
-  if (format.empty()) {
+  std::uint32_t w = 0, h = 0;
+  if (PngHeaderSize(head, w, h) && !vision::ImageSizeIsSupported(w, h)) {
+    reason = "the PNG header claims " + SizeText(static_cast<long long>(w), static_cast<long long>(h)) +
+             " pixels, beyond the supported " + SupportedSizeText();
+    return {};
+  }
+  const ImageFormat format = ImageFormatOf(head);
+  if (format == ImageFormat::kPng) return DecodePngFile(path, reason);  // refuses what ImageSizeIsSupported refuses
+  if (format == ImageFormat::kNone) {
     reason = "not a PNG, TIFF, BMP, PGM/PPM or JPEG file (its first bytes are none of theirs)";
     return {};
   }

@@ -104,15 +104,6 @@ struct PngReader {
 
 }  // namespace
 
-bool HasPngSignature(const std::string& path) {
-  unsigned char signature[8];
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return false;
-  const bool read = std::fread(signature, 1, sizeof(signature), f) == sizeof(signature);
-  std::fclose(f);
-  return read && png_sig_cmp(signature, 0, sizeof(signature)) == 0;
-}
-
 cv::Mat DecodePngFile(const std::string& path, std::string& reason) {
   PngMessages messages;
   PngReader r;

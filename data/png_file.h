@@ -16,7 +16,4 @@ namespace beamguide::data {
 // vision::kMaxImageSidePx are refused before any pixel is allocated.
 cv::Mat DecodePngFile(const std::string& path, std::string& reason);
 
-// True when the file starts with the PNG signature.
-bool HasPngSignature(const std::string& path);
-
 }  // namespace beamguide::data
