@@ -543,18 +543,21 @@ TEST(DatasetWriter, CrashNeverClaimsMissingFrames) {
   EXPECT_NE(warnings[1].find("cut short"), std::string::npos);
 }
 
+// the error reading `text` as x/manifest.yaml gives, or "no error"
+std::string ManifestError(const std::string& text) {
+  try {
+    DatasetManifest::FromYaml(text, "x/manifest.yaml");
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(DatasetManifest, ValidationNamesFileAndKey) {
   const DatasetManifest m = TestManifest();
   const std::string good = m.ToYaml();
   EXPECT_NO_THROW(DatasetManifest::FromYaml(good, "x/manifest.yaml"));
-  auto message = [](const std::string& text) {
-    try {
-      DatasetManifest::FromYaml(text, "x/manifest.yaml");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = ManifestError;
   EXPECT_NE(message(good + "colour: red\n").find("unknown key 'colour'"), std::string::npos);
   EXPECT_NE(message(good + "colour: red\n").find("x/manifest.yaml"), std::string::npos);
   std::string v3 = good;
@@ -593,14 +596,7 @@ TEST(DatasetManifest, ValidationNamesFileAndKey) {
 // unquoted by export, so it did not read back the same
 TEST(DatasetManifest, KeysAndStringsMustBeCleanText) {
   const std::string good = TestManifest().ToYaml();
-  auto message = [](const std::string& text) {
-    try {
-      DatasetManifest::FromYaml(text, "x/manifest.yaml");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto message = ManifestError;
   EXPECT_NE(message(good + "{a: 1}: 2\n").find("x/manifest.yaml: a key must be a plain text"), std::string::npos)
       << message(good + "{a: 1}: 2\n");
   const std::string with_prov = good.substr(0, good.find("provenance:"));

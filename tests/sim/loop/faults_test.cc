@@ -91,7 +91,7 @@ TEST(Faults, DroppedFramesGoStaleThenThePredictionBridges) {
   EXPECT_LT(o.tracking_again_s, 1.06 + 0.01);
   // the follower coasts through: no hand-over to the joint law and back, which
   // cost 0.55 mm here (reacquisition.coast_s=0)
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.014
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.013
   EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);  // measured 0.016
   const Outcome switched = RunWithFault("{kind: frame_drop, start_s: 1.0, end_s: 1.06}",
                                         {"controller.reacquisition.coast_s=0"}, 1.0, 1.06);
@@ -142,7 +142,7 @@ TEST(Faults, SaturatedFramesAreMisses) {
   EXPECT_TRUE(o.commands_ok);
   EXPECT_TRUE(o.left_tracking);
   EXPECT_LT(o.tracking_again_s, 1.01 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.015
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.012
 }
 
 // a frozen image for 50 ms: the repeated centre is found out after a few
@@ -155,7 +155,7 @@ TEST(Faults, AFrozenImageIsFoundOut) {
   EXPECT_TRUE(Has(o.rejected, "frozen"));
   EXPECT_TRUE(o.left_tracking);
   EXPECT_LT(o.tracking_again_s, 1.05 + 0.01);
-  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.015
+  EXPECT_LT(o.MaxErrorMm(1.0, 1.6), 0.03);  // measured 0.013
   EXPECT_LT(o.MaxErrorMm(1.6, 2.5), 0.03);
   const Outcome blind = RunWithFault(fault, {"controller.gate.frozen_after_frames=0"}, 1.0, 1.05);
   EXPECT_FALSE(blind.left_tracking);
