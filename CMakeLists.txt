@@ -137,6 +137,8 @@ function(beamguide_module name export_name)
   # tick is made of such small calls (sin/cos table, gates, limits)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${name} PRIVATE -fno-semantic-interposition)
+    # and the linker then binds those calls inside the library directly, not through the PLT
+    target_link_options(${name} PRIVATE -Wl,-Bsymbolic-functions)
   endif()
   set(BEAMGUIDE_EXPORTED_TARGETS ${BEAMGUIDE_EXPORTED_TARGETS} ${name} CACHE INTERNAL "")
 endfunction()

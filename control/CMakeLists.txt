@@ -4,3 +4,9 @@ beamguide_module(beamguide_control control
           announcement.cc beam_predictor.cc search_pattern.cc recovery.cc measurement_gate.cc
           sincos_table.cc
   PUBLIC beamguide_common Eigen3::Eigen)
+# the control tick is a chain of small functions in separate files (gates, Eq. 1,
+# limits, filters, tables): link-time optimisation inlines across them
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(TARGET beamguide_control PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+  target_link_options(beamguide_control PRIVATE -flto-partition=one)  # a small library: one job
+endif()

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "beamguide/control/sincos_table.h"
 
 namespace beamguide::control {
 
@@ -92,6 +91,7 @@ void EndpointFollower::Reset() {
   previous_qd_.setZero();
   deflection_.setZero();
   tick_ = 0;
+  dither_phase_ = SineOscillator(2.0 * M_PI * applied_.dither_hz * model_.period_s);
   bandpass_x_ = Biquad::BandPass(applied_.mode_hz, applied_.bandpass_q, model_.period_s);
   bandpass_y_ = bandpass_x_;
   feedforward_inverse_y_ = Biquad();
@@ -156,7 +156,7 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   // the dither is not part of the motion the limits protect: the drive adds it
   const double elapsed_s = model_.period_s * static_cast<double>(tick_++);
   const double ramp = p.dither_ramp_s > 0.0 ? std::min(1.0, elapsed_s / p.dither_ramp_s) : 1.0;
-  out.dither_rad_s = ramp * TableSinCos(2.0 * M_PI * p.dither_hz * elapsed_s).sin * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
+  out.dither_rad_s = ramp * dither_phase_.Next() * Eigen::Vector2d(p.dither1_rad_s, p.dither2_rad_s);
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && in.integrate && !limited.speed_limited && !limited.accel_limited) {

@@ -65,6 +65,7 @@
 #include "beamguide/control/joint_limits.h"
 #include "beamguide/control/kinematics.h"
 #include "beamguide/control/nominal_model.h"
+#include "beamguide/control/sine_oscillator.h"
 #include "beamguide/control/trig_table.h"
 
 namespace beamguide::control {
@@ -179,7 +180,8 @@ class EndpointFollower {
   Biquad bandpass_x_, bandpass_y_;
   Biquad feedforward_inverse_y_;  // identity unless feedforward_inverse_mode_hz > 0
   Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
-  std::int64_t tick_ = 0;  // dither phase
+  std::int64_t tick_ = 0;  // ticks since the start or Reset() (the dither's ramp)
+  SineOscillator dither_phase_;
 };
 
 // The linear part of the law on one tool axis (0 = x, 1 = y), from the error

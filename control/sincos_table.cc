@@ -42,15 +42,13 @@ struct Table {
   }
 };
 
-const Table& TheTable() {
-  static const Table table;
-  return table;
-}
+// built when the library is loaded, so that a call has no guard to test
+const Table kTable;
 
 }  // namespace
 
 SinCos TableSinCos(double angle_rad) {
-  const Table& t = TheTable();
+  const Table& t = kTable;
   // round to nearest by the 1.5 * 2^52 shift (exact for |angle| < 2^50 rad; no libm call)
   constexpr double kShift = 6755399441055744.0;
   const double k = (angle_rad * t.per_step + kShift) - kShift;

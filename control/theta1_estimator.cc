@@ -20,14 +20,33 @@ bool Theta1Estimator::Anchor(const Eigen::Vector2d& p_beam_W, const Eigen::Vecto
   // the branch of the measured theta2 (alpha, |e_T| / L2 < 0.01 rad, moves it off the branch only at theta2 ~ 0)
   double s2 = std::sqrt(1.0 - c2 * c2);
   if (theta2_meas_rad < 0.0) s2 = -s2;
-  // theta1 = angle(p_beam) - angle(L1 + L2' c2, L2' s2), as one atan2
+  // theta1 = angle(p_beam) - angle(L1 + L2' c2, L2' s2) = angle(u)
   const double a = l1 + l2 * c2, b = l2 * s2;
-  theta1_rad_ = std::atan2(p_beam_W.y() * a - p_beam_W.x() * b, p_beam_W.x() * a + p_beam_W.y() * b);
+  const Eigen::Vector2d u(p_beam_W.x() * a + p_beam_W.y() * b, p_beam_W.y() * a - p_beam_W.x() * b);
+  theta1_rad_ = AngleOf(u);
   ik_s2_ = s2;
   ik_c2_ = c2;
   ik_link2_ = {ax, ay};
   anchored_ = true;
   return true;
+}
+
+double Theta1Estimator::AngleOf(const Eigen::Vector2d& u) {
+  // theta1 moves little between sightings, so it is the angle of a base
+  // direction u0 (one atan2) plus the small angle t from u0 to u:
+  // atan(t) = t - t^3/3 + t^5/5 - t^7/7 for |t| <= kMaxStep (the first term
+  // left out, t^9/9, is below 1.2e-19 rad), one division instead of atan2.
+  // The base is taken again, with atan2, once u has turned by more than that.
+  constexpr double kMaxStep = 0.01;
+  const double cross = base_u_.x() * u.y() - base_u_.y() * u.x();
+  const double dot = base_u_.dot(u);
+  if (dot > 0.0 && std::fabs(cross) <= kMaxStep * dot) {
+    const double t = cross / dot, t2 = t * t;
+    return base_angle_rad_ + t * (1.0 - t2 * (1.0 / 3.0 - t2 * (1.0 / 5.0 - t2 * (1.0 / 7.0))));
+  }
+  base_u_ = u;
+  base_angle_rad_ = std::atan2(u.y(), u.x());
+  return base_angle_rad_;
 }
 
 double Theta1Estimator::theta2_ik_rad() const {

@@ -49,6 +49,10 @@ class Theta1Estimator {
   // the last anchoring's IK, for theta2_ik_rad() (computed when read)
   double ik_s2_ = 0.0, ik_c2_ = 1.0;
   Eigen::Vector2d ik_link2_ = Eigen::Vector2d::UnitX();  // (L2 + e_x, e_y)
+  // the angle of u, from the base direction below (see the .cc)
+  double AngleOf(const Eigen::Vector2d& u);
+  Eigen::Vector2d base_u_ = Eigen::Vector2d::Zero();  // zero: the first sighting takes a base
+  double base_angle_rad_ = 0.0;
   bool anchored_ = false;
 };
 

@@ -1,8 +1,10 @@
 #include "beamguide/control/sincos_table.h"
+#include "beamguide/control/sine_oscillator.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace beamguide::control {
 namespace {
@@ -35,6 +37,23 @@ TEST(TableSinCos, ExactAtTheEntriesAndTheQuadrants) {
   }
   EXPECT_EQ(TableSinCos(0.0).sin, 0.0);
   EXPECT_EQ(TableSinCos(0.0).cos, 1.0);
+}
+
+// The rotating oscillator against the sine of the exact phase (long double):
+// its rounding grows with the ticks as its header bounds it, n * 2e-16.
+TEST(SineOscillator, StaysOnTheSineOverManyTicks) {
+  for (const double step : {2.0 * M_PI * 125.0 * 0.0008, 0.3, 1.0 / 3.0}) {
+    SineOscillator oscillator(step);
+    double worst = 0.0;
+    constexpr int kTicks = 300000;
+    for (int k = 0; k < kTicks; ++k) {
+      const long double exact = std::sin(static_cast<long double>(step) * k);
+      worst = std::fmax(worst, std::fabs(static_cast<double>(oscillator.Next() - exact)));
+    }
+    std::printf("step %.4f rad: worst %.2g after %d ticks\n", step, worst, kTicks);
+    EXPECT_LE(worst, kTicks * 2e-16);
+    EXPECT_GT(worst, 0.0);  // it is a recursion, not the sine itself
+  }
 }
 
 }  // namespace

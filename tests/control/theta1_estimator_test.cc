@@ -68,6 +68,32 @@ TEST(Theta1Estimator, ClosedFormIsTheFixedPointOfThePasses) {
   EXPECT_LE(worst_vs_passes, 1e-8);
 }
 
+// One estimator anchored tick after tick as the arm moves (the small-angle
+// step from the last base direction, taken again after 0.01 rad): exact to
+// round-off against the truth all the way, also across theta1 = +-pi, after a
+// jump and when the arm turns back.
+TEST(Theta1Estimator, AnchoringTickAfterTickStaysExact) {
+  const TwoLinkGeometry g;
+  Theta1Estimator est(g);
+  double worst = 0.0;
+  int ticks = 0;
+  auto anchor = [&](const Eigen::Vector2d& q, const Eigen::Vector2d& e) {
+    const Eigen::Vector2d p_beam = ForwardKinematics(g, q) + ToolToWorld(q.sum(), e);
+    ASSERT_TRUE(est.Anchor(p_beam, e, q[1]));
+    worst = std::fmax(worst, std::fabs(std::remainder(est.theta1_rad() - q[0], 2 * M_PI)));
+    ++ticks;
+  };
+  for (int k = 0; k <= 20000; ++k) {  // theta1 from 2.6 to 3.6 rad and back: through pi twice
+    const double s = 1e-4 * k;
+    const double theta1 = 2.6 + (s <= 1.0 ? s : 2.0 - s);
+    anchor({theta1, 1.2 + 0.3 * std::sin(3.0 * s)}, {4e-3 * std::sin(7.0 * s), -3e-3 * std::cos(5.0 * s)});
+  }
+  anchor({-1.0, 0.8}, {1e-3, 2e-3});  // a jump
+  anchor({-1.0 + 1e-6, 0.8}, {1e-3, 2e-3});
+  std::printf("theta1 over %d sightings: worst %.2g rad from the truth\n", ticks, worst);
+  EXPECT_LE(worst, 1e-13);
+}
+
 TEST(Theta1Estimator, OutOfReachLeavesTheEstimateUnchanged) {
   Theta1Estimator est{TwoLinkGeometry{}};
   est.Set(0.4);
