@@ -10,22 +10,24 @@ bool Theta1Estimator::Anchor(const Eigen::Vector2d& p_beam_W, const Eigen::Vecto
   // with (L2 + e_x, e_y) = L2' u(alpha): the measured offset lengthens and
   // turns link 2, and the IK of p_beam on the links (L1, L2') gives theta1 and
   // theta2 + alpha directly (the fixed point of iterating the rotation of e_T).
+  // With the elbow's cosine c2 and sine s2 on (L1, L2'), the two legs of the
+  // IK are a = L1 + L2' c2 = (|p|^2 + L1^2 - L2'^2) / (2 L1) and b = L2' s2 =
+  // sqrt(L2'^2 - (a - L1)^2): no division by L2' and no sqrt of it.
   const double l1 = geometry_.link1_length_m;
   const double ax = geometry_.link2_length_m + offset_T_m.x(), ay = offset_T_m.y();
-  const double l2 = std::sqrt(ax * ax + ay * ay);
-  double c2 = (p_beam_W.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  const double l2_squared = ax * ax + ay * ay;
+  const double a = (p_beam_W.squaredNorm() + l1 * l1 - l2_squared) * (0.5 / l1);
+  const double b_squared = l2_squared - (a - l1) * (a - l1);
+  // out of reach (|c2| > 1 beyond rounding) or not finite (the comparison is false for NaN)
   constexpr double kRounding = 1e-12;
-  if (!std::isfinite(c2) || std::fabs(c2) > 1.0 + kRounding) return false;
-  c2 = std::fmax(-1.0, std::fmin(1.0, c2));
+  if (!(b_squared >= -2.0 * kRounding * l2_squared) || !std::isfinite(a)) return false;
   // the branch of the measured theta2 (alpha, |e_T| / L2 < 0.01 rad, moves it off the branch only at theta2 ~ 0)
-  double s2 = std::sqrt(1.0 - c2 * c2);
-  if (theta2_meas_rad < 0.0) s2 = -s2;
-  // theta1 = angle(p_beam) - angle(L1 + L2' c2, L2' s2) = angle(u)
-  const double a = l1 + l2 * c2, b = l2 * s2;
+  double b = std::sqrt(std::fmax(0.0, b_squared));
+  if (theta2_meas_rad < 0.0) b = -b;
+  // theta1 = angle(p_beam) - angle(a, b) = angle(u)
   const Eigen::Vector2d u(p_beam_W.x() * a + p_beam_W.y() * b, p_beam_W.y() * a - p_beam_W.x() * b);
   theta1_rad_ = AngleOf(u);
-  ik_s2_ = s2;
-  ik_c2_ = c2;
+  ik_elbow_ = {a - l1, b};  // L2' (c2, s2)
   ik_link2_ = {ax, ay};
   anchored_ = true;
   return true;
@@ -50,7 +52,7 @@ double Theta1Estimator::AngleOf(const Eigen::Vector2d& u) {
 }
 
 double Theta1Estimator::theta2_ik_rad() const {
-  return std::atan2(ik_s2_, ik_c2_) - std::atan2(ik_link2_.y(), ik_link2_.x());
+  return std::atan2(ik_elbow_.y(), ik_elbow_.x()) - std::atan2(ik_link2_.y(), ik_link2_.x());
 }
 
 }  // namespace beamguide::control

@@ -47,7 +47,7 @@ class Theta1Estimator {
   TwoLinkGeometry geometry_;
   double theta1_rad_ = 0.0;
   // the last anchoring's IK, for theta2_ik_rad() (computed when read)
-  double ik_s2_ = 0.0, ik_c2_ = 1.0;
+  Eigen::Vector2d ik_elbow_ = Eigen::Vector2d::UnitX();  // L2' (cos, sin) of theta2 + alpha
   Eigen::Vector2d ik_link2_ = Eigen::Vector2d::UnitX();  // (L2 + e_x, e_y)
   // the angle of u, from the base direction below (see the .cc)
   double AngleOf(const Eigen::Vector2d& u);
