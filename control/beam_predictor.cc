@@ -38,7 +38,7 @@ void BeamPredictor::RebuildMoments() const {
   moments_ = Moments{};
   moments_.origin_s = sightings_.front().t_s;
   moments_.origin_W = sightings_.front().p_W;
-  for (const Sighting& s : sightings_) AddMoments(s, 1.0);
+  for (std::size_t i = 0; i < sightings_.size(); ++i) AddMoments(sightings_[i], 1.0);
 }
 
 const BeamPredictor::Fit& BeamPredictor::fit() const {

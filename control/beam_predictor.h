@@ -21,10 +21,10 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <deque>
 
 #include "beamguide/common/errors.h"
 #include "beamguide/control/announcement.h"
+#include "beamguide/control/ring_buffer.h"
 
 namespace beamguide::control {
 
@@ -96,7 +96,7 @@ class BeamPredictor {
   void RebuildMoments() const;
 
   Params params_;
-  std::deque<Sighting> sightings_;
+  RingBuffer<Sighting> sightings_;
   mutable Moments moments_;
   mutable bool moments_kept_ = false;  // moments_ follow the sightings (since the first read)
   mutable Fit fit_;
