@@ -41,6 +41,17 @@ void BM_CameraFrame128AllNoise(benchmark::State& state) {
 }
 BENCHMARK(BM_CameraFrame128AllNoise)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// Building a camera: its hot pixels and its exact background tables (paid once a run)
+void BM_CameraRendererConstruct(benchmark::State& state) {
+  CameraRenderer::Params p;
+  p.hot_pixel_fraction = 5e-4;
+  for (auto _ : state) {
+    const CameraRenderer cam(p);
+    benchmark::DoNotOptimize(cam.background_table().data());
+  }
+}
+BENCHMARK(BM_CameraRendererConstruct)->Unit(benchmark::kMillisecond);
+
 // a fast-moving spot (5 px per exposure): motion blur with many sub-exposures
 void BM_CameraFrame128FastMotion(benchmark::State& state) {
   const CameraRenderer cam(CameraRenderer::Params{});

@@ -56,7 +56,7 @@ control::SensorModel SensorModelOf(const SensorSetup& sensor) {
   control::SensorModel m;
   DetectorGeometry g;
   if (sensor.type == "camera") {
-    g = CameraRenderer(sensor.camera).geometry();
+    g = CameraRenderer::GeometryOf(sensor.camera);
     m.frame_period_s = sensor.camera.frame_period_s;
     m.latency_s = sensor.camera.readout_latency_s;
   } else if (sensor.type == "psd") {

@@ -180,14 +180,23 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
   for (; j < background_e_table_.size(); ++j) background_e_table_[j] = static_cast<float>(x_hi);
 }
 
-DetectorGeometry CameraRenderer::geometry() const {
+namespace {
+DetectorGeometry GeometryOfModel(const vision::CameraModel& model, const vision::CameraModel::Params& camera) {
   DetectorGeometry g;
-  const double m = model_.metres_per_px();
-  g.x_min_m = (-0.5 - model_.u0_px()) * m;
-  g.x_max_m = (params_.camera.width_px - 0.5 - model_.u0_px()) * m;
-  g.y_min_m = (-0.5 - model_.v0_px()) * m;
-  g.y_max_m = (params_.camera.height_px - 0.5 - model_.v0_px()) * m;
+  const double m = model.metres_per_px();
+  g.x_min_m = (-0.5 - model.u0_px()) * m;
+  g.x_max_m = (camera.width_px - 0.5 - model.u0_px()) * m;
+  g.y_min_m = (-0.5 - model.v0_px()) * m;
+  g.y_max_m = (camera.height_px - 0.5 - model.v0_px()) * m;
   return g;
+}
+}  // namespace
+
+DetectorGeometry CameraRenderer::geometry() const { return GeometryOfModel(model_, params_.camera); }
+
+DetectorGeometry CameraRenderer::GeometryOf(const Params& params) {
+  params.Validate();
+  return GeometryOfModel(vision::CameraModel(params.camera), params.camera);
 }
 
 FrameTiming CameraRenderer::Timing(std::int64_t index) const {

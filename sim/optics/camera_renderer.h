@@ -185,6 +185,8 @@ class CameraRenderer {
   double signal_e() const { return signal_e_; }
   // The screen area the sensor sees, as a detector geometry (for IntersectBeam).
   DetectorGeometry geometry() const;
+  // the same without building a renderer (its hot pixels and noise tables)
+  static DetectorGeometry GeometryOf(const Params& params);
   FrameTiming Timing(std::int64_t index) const;
   // roi readout: the time to read `rows` rows.
   double ReadoutS(int rows) const { return rows * params_.roi_row_time_s; }
