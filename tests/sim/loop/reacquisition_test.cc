@@ -205,6 +205,22 @@ TEST(Reacquisition, AStraightCutIsCoastedACurveIsNot) {
   }
 }
 
+// With integral action on both axes a straight cut is still coasted and
+// costs a fraction of what the joint law costs (measured 0.048 mm against
+// 0.27 mm at ki 40 /s^2, from the loss to tracking again).
+TEST(Reacquisition, ACoastWorksWithIntegralAction) {
+  const std::vector<std::string> ki = {"controller.follower.ki_x_per_s2=40", "controller.follower.ki_y_per_s2=40"};
+  std::vector<std::string> joint_law = ki;
+  joint_law.push_back("controller.reacquisition.coast_s=0");
+  const std::vector<Gap> coasted = Gaps(RunFile("tracking_loss.yaml", ki).result);
+  const std::vector<Gap> handed_over = Gaps(RunFile("tracking_loss.yaml", joint_law).result);
+  ASSERT_FALSE(coasted.empty() || handed_over.empty());
+  Print("worst error in the cut, coasted", coasted[0].worst_mm, "mm");
+  Print("worst error in the cut, joint law", handed_over[0].worst_mm, "mm");
+  EXPECT_LT(coasted[0].worst_mm, 0.1);
+  EXPECT_GT(handed_over[0].worst_mm, 4.0 * coasted[0].worst_mm);
+}
+
 // The paper's own case keeps its numbers: the new levels add, they do not change it.
 TEST(Reacquisition, ThePaperCaseIsUnchanged) {
   const LoopRun run = RunFile("reacquisition.yaml");
