@@ -114,7 +114,7 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   Eigen::Vector2d integral_term = ki.cwiseProduct(integral_m_);
   Output out;
   Eigen::Vector2d v_ff = p.feedforward_gain * in.beam_velocity_T_m_s;
-  v_ff.y() = feedforward_inverse_y_.Step(v_ff.y());  // model-inverse shaping (identity when off)
+  if (applied_.feedforward_inverse_mode_hz > 0.0) v_ff.y() = feedforward_inverse_y_.Step(v_ff.y());  // model-inverse shaping
   out.v_T_m_s = kp.cwiseProduct(e) + integral_term + v_ff;
 
   // deflection estimate d_hat = -BP(e) (see the header)

@@ -178,7 +178,7 @@ class EndpointFollower {
   Eigen::Vector2d previous_qd_ = Eigen::Vector2d::Zero();
   // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;
-  Biquad feedforward_inverse_y_;  // identity unless feedforward_inverse_mode_hz > 0
+  Biquad feedforward_inverse_y_;  // used only where feedforward_inverse_mode_hz > 0
   Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
   std::int64_t tick_ = 0;  // ticks since the start or Reset() (the dither's ramp)
   SineOscillator dither_phase_;

@@ -115,7 +115,7 @@ Eigen::Vector2d Supervisor::Blend(double time_s, const Eigen::Vector2d& law_outp
     blend_offset_ = last_sent_ - law_output;
   }
   Eigen::Vector2d out = law_output;
-  if (params_.blend_time_s > 0.0) {
+  if (time_s - blend_start_s_ < params_.blend_time_s) {  // (no division once the blend is over)
     const double remaining = 1.0 - (time_s - blend_start_s_) / params_.blend_time_s;
     if (remaining > 0.0) out += remaining * blend_offset_;
   }
