@@ -21,6 +21,7 @@ void Controller::Params::Validate() const {
   supervisor.Validate();
   reacquisition.Validate();
   gate.Validate();
+  resonance_estimate.Validate();
 }
 
 namespace {
@@ -52,6 +53,7 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       supervisor_(params.supervisor),
       recovery_(params.reacquisition, sensor),
       theta1_(model.geometry),
+      resonance_(params.resonance_estimate, model.period_s),
       encoder1_(model.encoder1),
       encoder2_(model.encoder2),
       theta2_reader_(encoder2_),
@@ -93,6 +95,9 @@ void Controller::Estimate(const Input& in) {
     }
   }
   q_est_[0] = theta1_.theta1_rad();
+  // the free ringing is read while the follower tracks (not the recovery's own motion)
+  resonance_.Tick(in.time_s, gated_.valid && supervisor_.mode() == SupervisorMode::kTracking, gated_.offset_T_m,
+                  q_est_[1]);
 }
 
 Controller::Output Controller::Decide(const Input& in) {
@@ -207,6 +212,9 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   theta1_.Propagate(out.qd_motion_rad_s[0], model_.period_s);
   out.theta1_est_rad = theta1_.theta1_rad();
   out.theta2_est_rad = theta2;
+  out.resonance_hz = resonance_.resonance_hz();
+  out.resonance_fit_hz = resonance_.last_fit().resonance_hz;
+  out.resonance_fit_accepted = resonance_.last_fit().accepted;
   last_motion_ = out.qd_motion_rad_s;
   last_sent_ = out.qd_ref_rad_s();
   return out;

@@ -25,6 +25,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,7 @@
 #include "beamguide/control/measurement_gate.h"
 #include "beamguide/control/nominal_model.h"
 #include "beamguide/control/recovery.h"
+#include "beamguide/control/resonance_estimator.h"
 #include "beamguide/control/search_pattern.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/control/theta1_estimator.h"
@@ -55,6 +57,7 @@ class Controller {
     Supervisor::Params supervisor;
     Recovery::Params reacquisition;  // endpoint mode: prediction and search while the beam is lost
     SensorGateParams gate;           // endpoint mode: what a measurement or count must be to be used
+    ResonanceEstimator::Params resonance_estimate;  // endpoint mode: the flexible axis' resonance, observed
 
     template <class V>
     void VisitFields(V& v) {
@@ -66,6 +69,7 @@ class Controller {
       v.Child("supervisor", supervisor);
       v.Child("reacquisition", reacquisition);
       v.Child("gate", gate);
+      v.Child("resonance_estimate", resonance_estimate);
     }
     void Validate() const;  // also the blocks' own Validate()
     ControlMode control_mode() const { return mode == "joint" ? ControlMode::kJoint : ControlMode::kEndpoint; }
@@ -96,6 +100,10 @@ class Controller {
     double theta2_est_rad = 0.0;
     // the world-frame reference of the recovery law (NaN while tracking or stopped)
     Eigen::Vector2d recovery_ref_W_m = NotAnnounced();
+    // the on-line resonance estimate: the last accepted one, and the last fit with its verdict (NaN: none yet)
+    double resonance_hz = std::numeric_limits<double>::quiet_NaN();
+    double resonance_fit_hz = std::numeric_limits<double>::quiet_NaN();
+    bool resonance_fit_accepted = false;
     // what goes to the drives
     Eigen::Vector2d qd_ref_rad_s() const { return qd_motion_rad_s + dither_rad_s; }
   };
@@ -134,6 +142,7 @@ class Controller {
   Supervisor supervisor_;
   Recovery recovery_;
   Theta1Estimator theta1_;
+  ResonanceEstimator resonance_;
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
   MeasurementGate gate_;

@@ -282,6 +282,9 @@ class ClosedLoop {
     row.deflection_m = in.state.tip_deflection_m;
     row.ref_x_m = out.recovery_ref_W_m.x();
     row.ref_y_m = out.recovery_ref_W_m.y();
+    row.resonance_est_hz = out.resonance_hz;
+    row.resonance_fit_hz = out.resonance_fit_hz;
+    row.resonance_fit_accepted = out.resonance_fit_accepted;
     return row;
   }
 

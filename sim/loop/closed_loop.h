@@ -59,6 +59,9 @@ struct LoopSample {
   double target_x_m = 0.0, target_y_m = 0.0;  // announced final location
   double deflection_m = 0.0;              // tip bending along the flexible axis
   double ref_x_m = 0.0, ref_y_m = 0.0;    // the recovery law's reference in W (NaN: none)
+  // the controller's on-line resonance estimate: the last accepted, the last fit and its verdict (NaN: none)
+  double resonance_est_hz = 0.0, resonance_fit_hz = 0.0;
+  bool resonance_fit_accepted = false;
 };
 
 struct LoopEvent {

@@ -49,6 +49,9 @@ const std::vector<TimeSeriesColumn>& TimeSeriesColumns() {
       {"deflection_m", "m", "tip bending along the flexible axis", true, [](const LoopSample& r) { return CsvNumber(r.deflection_m); }},
       {"ref_x_m", "m", "the recovery law's reference while the beam is lost (x; empty when none)", true, [](const LoopSample& r) { return CsvNumber(r.ref_x_m); }},
       {"ref_y_m", "m", "the recovery law's reference (y)", true, [](const LoopSample& r) { return CsvNumber(r.ref_y_m); }},
+      {"resonance_est_hz", "Hz", "the controller's on-line estimate of the flexible axis' resonance, the last accepted (nan: none yet)", true, [](const LoopSample& r) { return CsvNumber(r.resonance_est_hz); }},
+      {"resonance_fit_hz", "Hz", "the estimator's last fit, accepted or not (nan: none yet)", true, [](const LoopSample& r) { return CsvNumber(r.resonance_fit_hz); }},
+      {"resonance_fit_accepted", "", "1: the last fit passed the estimator's confidence tests", true, [](const LoopSample& r) { return Flag(r.resonance_fit_accepted); }},
   };
   // clang-format on
   return columns;

@@ -1,0 +1,154 @@
+#include "beamguide/control/resonance_estimator.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "beamguide/common/errors.h"
+
+namespace beamguide::control {
+
+void ResonanceEstimator::Params::Validate() const {
+  const std::string k = "resonance_estimate.";
+  if (box_ticks < 1) throw ConfigError(k + "box_ticks must be >= 1 (got " + std::to_string(box_ticks) + ")");
+  RequirePositive(trigger_m, k + "trigger_m");
+  RequirePositive(baseline_time_s, k + "baseline_time_s");
+  RequireNonNegative(quiet_s, k + "quiet_s");
+  RequirePositive(first_window_s, k + "first_window_s");
+  if (!(second_window_s >= first_window_s)) {
+    throw ConfigError(k + "second_window_s must be at least first_window_s (got " + FormatValue(second_window_s) +
+                      " and " + FormatValue(first_window_s) + ")");
+  }
+  RequireNonNegative(min_swing_m, k + "min_swing_m");
+  RequireInRange(max_damping, 0.0, 1.0, k + "max_damping");
+  RequireNonNegative(max_disagreement, k + "max_disagreement");
+  RequirePositive(min_hz, k + "min_hz");
+  if (!(max_hz > min_hz)) throw ConfigError(k + "max_hz must be above min_hz");
+  RequirePositive(map_k0, k + "map_k0");
+  RequireFinite(map_k1, k + "map_k1");
+}
+
+ResonanceEstimator::ResonanceEstimator(const Params& params, double period_s)
+    : p_((params.Validate(), params)), box_s_(params.box_ticks * period_s) {
+  RequirePositive(period_s, "control period_s");
+}
+
+void ResonanceEstimator::Restart() {
+  in_box_ = 0;
+  box_sum_.setZero();
+  box_theta2_sum_ = 0.0;
+  boxes_ = 0;
+  state_ = State::kIdle;
+}
+
+void ResonanceEstimator::Tick(double time_s, bool valid, const Eigen::Vector2d& offset_T_m, double theta2_rad) {
+  if (!p_.enabled) return;
+  if (!valid) {
+    Restart();
+    return;
+  }
+  box_sum_ += offset_T_m;
+  box_theta2_sum_ += theta2_rad;
+  if (++in_box_ < p_.box_ticks) return;
+  const double n = static_cast<double>(in_box_);
+  Box(time_s, box_sum_ / n, box_theta2_sum_ / n);
+  in_box_ = 0;
+  box_sum_.setZero();
+  box_theta2_sum_ = 0.0;
+}
+
+void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, double theta2_rad) {
+  const double z = mean_m.y();
+  const double follow = box_s_ / p_.baseline_time_s;
+  switch (state_) {
+    case State::kQuiet:
+      baseline_ += (z - baseline_) * follow;
+      if (std::fabs(z - baseline_) >= 0.5 * p_.trigger_m) quiet_since_s_ = time_s;
+      if (time_s - quiet_since_s_ >= p_.quiet_s) state_ = State::kIdle;
+      break;
+    case State::kIdle:
+      if (boxes_ >= 3 && std::fabs(z - baseline_) > p_.trigger_m) {
+        state_ = State::kWindow;
+        window_start_s_ = time_s;
+        window_cos_theta2_ = std::cos(theta2_rad);
+        s11_ = s12_ = s22_ = s1_ = s2_ = sn_ = s01_ = s02_ = s0_ = 0.0;
+        y_min_ = y_max_ = z;
+        x_min_ = x_max_ = mean_m.x();
+        first_done_ = false;
+      } else {
+        baseline_ = boxes_ == 0 ? z : baseline_ + (z - baseline_) * follow;
+      }
+      break;
+    case State::kWindow: {
+      s11_ += z1_ * z1_;
+      s12_ += z1_ * z2_;
+      s22_ += z2_ * z2_;
+      s1_ += z1_;
+      s2_ += z2_;
+      sn_ += 1.0;
+      s01_ += z * z1_;
+      s02_ += z * z2_;
+      s0_ += z;
+      y_min_ = std::fmin(y_min_, z);
+      y_max_ = std::fmax(y_max_, z);
+      x_min_ = std::fmin(x_min_, mean_m.x());
+      x_max_ = std::fmax(x_max_, mean_m.x());
+      const double elapsed_s = time_s - window_start_s_;
+      constexpr double kRounding = 1e-9;
+      if (!first_done_ && elapsed_s >= p_.first_window_s - kRounding) {
+        first_done_ = true;
+        first_ok_ = Solve(&first_ring_hz_, &first_damping_);
+        first_swing_y_ = y_max_ - y_min_;
+        first_swing_x_ = x_max_ - x_min_;
+      }
+      if (first_done_ && elapsed_s >= p_.second_window_s - kRounding) {
+        double ring2_hz = 0.0, damping2 = 0.0;
+        const bool second_ok = Solve(&ring2_hz, &damping2);
+        Fit f;
+        f.at_s = time_s;
+        if (first_ok_) {
+          f.ring_hz = first_ring_hz_;
+          f.damping = first_damping_;
+          f.resonance_hz = first_ring_hz_ * (p_.map_k0 + p_.map_k1 * window_cos_theta2_);
+        }
+        // the confidence: a clear, decaying, consistent oscillation of the flexible axis
+        f.accepted = first_ok_ && second_ok && first_swing_y_ >= p_.min_swing_m && first_swing_y_ >= first_swing_x_ &&
+                     first_damping_ > 0.0 && first_damping_ < p_.max_damping &&
+                     std::fabs(first_ring_hz_ / ring2_hz - 1.0) <= p_.max_disagreement &&
+                     f.resonance_hz >= p_.min_hz && f.resonance_hz <= p_.max_hz;
+        last_fit_ = f;
+        if (f.accepted) {
+          estimate_hz_ = f.resonance_hz;
+          ++accepted_;
+        } else {
+          ++rejected_;
+        }
+        state_ = State::kQuiet;
+        quiet_since_s_ = time_s;
+        baseline_ = z;
+      }
+      break;
+    }
+  }
+  z2_ = z1_;
+  z1_ = z;
+  ++boxes_;
+}
+
+bool ResonanceEstimator::Solve(double* ring_hz, double* damping) const {
+  // normal equations of z_j = a1 z_(j-1) + a2 z_(j-2) + c
+  Eigen::Matrix3d m;
+  m << s11_, s12_, s1_, s12_, s22_, s2_, s1_, s2_, sn_;
+  const Eigen::Vector3d r(s01_, s02_, s0_);
+  const Eigen::Vector3d a = m.ldlt().solve(r);
+  const double a1 = a[0], a2 = a[1];
+  // complex poles inside the unit circle: rho^2 = -a2, 2 rho cos(theta) = a1
+  if (!std::isfinite(a1) || !std::isfinite(a2) || !(a2 < 0.0) || !(a1 * a1 + 4.0 * a2 < 0.0)) return false;
+  const double rho = std::sqrt(-a2);
+  const double theta = std::acos(std::fmax(-1.0, std::fmin(1.0, a1 / (2.0 * rho))));
+  const double decay = -std::log(rho);
+  *ring_hz = theta / (2.0 * M_PI * box_s_);
+  *damping = decay / std::hypot(decay, theta);
+  return true;
+}
+
+}  // namespace beamguide::control

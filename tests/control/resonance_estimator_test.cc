@@ -1,0 +1,128 @@
+#include "beamguide/control/resonance_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "beamguide/common/errors.h"
+#include "beamguide/common/rng.h"
+
+namespace beamguide::control {
+namespace {
+
+constexpr double kTick = 0.0008;
+
+// A tool-frame y offset that rings after a knock at 0.5 s: a damped sine of
+// the given frequency, damping and amplitude, with white measurement noise
+// (1.2 um, a camera's) and a 125 Hz dither ripple; x a tenth of y.
+struct Ringing {
+  double hz = 3.0, damping = 0.2, amplitude_m = 0.4e-3, noise_m = 1.2e-6;
+  Eigen::Vector2d At(double t, Rng& rng) const {
+    double y = 2e-6 * std::sin(2.0 * M_PI * 125.0 * t);
+    if (t >= 0.5) {
+      const double w = 2.0 * M_PI * hz, tau = t - 0.5;
+      y += amplitude_m * std::exp(-damping * w * tau) * std::sin(w * std::sqrt(1.0 - damping * damping) * tau);
+    }
+    return {0.1 * y + noise_m * rng.Normal(), y + noise_m * rng.Normal()};
+  }
+};
+
+ResonanceEstimator Estimate(const Ringing& r, double theta2_rad, double until_s = 2.0, double valid_until_s = 1e9) {
+  ResonanceEstimator est(ResonanceEstimator::Params{}, kTick);
+  Rng rng(3);
+  for (int k = 0; k * kTick < until_s; ++k) {
+    const double t = k * kTick;
+    est.Tick(t, t < valid_until_s, r.At(t, rng), theta2_rad);
+  }
+  return est;
+}
+
+// The ringing's frequency comes back from the AR(2) fit to within 3% over the
+// envelope's range (2-6 Hz; the map's constants, fitted on the arm, absorb
+// what the onset of the ringing inside the window adds), and the resonance is
+// the ringing mapped with the elbow's term. The damping comes back low, by up
+// to a third: it only tells a ringing from a slow return.
+TEST(ResonanceEstimator, FindsTheRingingOfADampedSine) {
+  for (const double hz : {2.0, 3.0, 4.5, 6.0}) {
+    for (const double damping : {0.1, 0.25}) {
+      Ringing r;
+      r.hz = hz;
+      r.damping = damping;
+      const double theta2 = 1.2;
+      const ResonanceEstimator est = Estimate(r, theta2);
+      const ResonanceEstimator::Fit& f = est.last_fit();
+      const double damped_hz = hz * std::sqrt(1.0 - damping * damping);
+      std::printf("ringing %.2f Hz, damping %.2f: fit %.4f Hz, damping %.3f, %s\n", damped_hz, damping, f.ring_hz,
+                  f.damping, f.accepted ? "accepted" : "rejected");
+      ASSERT_TRUE(f.accepted) << hz << " Hz";
+      EXPECT_NEAR(f.ring_hz, damped_hz, 0.03 * damped_hz);
+      EXPECT_GT(f.damping, 0.6 * damping);
+      EXPECT_LT(f.damping, 1.05 * damping);
+      const ResonanceEstimator::Params p;
+      EXPECT_DOUBLE_EQ(est.resonance_hz(), f.ring_hz * (p.map_k0 + p.map_k1 * std::cos(theta2)));
+      EXPECT_EQ(est.accepted(), 1);
+    }
+  }
+}
+
+// What is not a clear decaying oscillation of the flexible axis gives no
+// estimate: no excitation at all, a swing too small, a ringing mostly along
+// x, an overdamped return, and a window cut by a lost measurement.
+TEST(ResonanceEstimator, GivesNoEstimateWithoutAClearRinging) {
+  Ringing quiet;
+  quiet.amplitude_m = 0.0;
+  EXPECT_TRUE(std::isnan(Estimate(quiet, 1.2).resonance_hz()));
+  EXPECT_TRUE(std::isnan(Estimate(quiet, 1.2).last_fit().at_s));  // never triggered
+
+  Ringing small;
+  small.amplitude_m = 0.1e-3;  // triggers (50 um) but swings less than 0.3 mm
+  const ResonanceEstimator s = Estimate(small, 1.2);
+  EXPECT_TRUE(std::isnan(s.resonance_hz()));
+  EXPECT_EQ(s.rejected(), 1);
+
+  Ringing overdamped;
+  overdamped.damping = 0.7;
+  overdamped.amplitude_m = 2e-3;
+  EXPECT_TRUE(std::isnan(Estimate(overdamped, 1.2).resonance_hz()));
+
+  Ringing cut;
+  EXPECT_TRUE(std::isnan(Estimate(cut, 1.2, 2.0, 0.7).resonance_hz()));  // the measurement lost 0.2 s into the window
+}
+
+// A second knock after the estimator went quiet again gives a second,
+// independent estimate; the first one stands until then.
+TEST(ResonanceEstimator, EstimatesAgainAfterTheNextExcitation) {
+  ResonanceEstimator est(ResonanceEstimator::Params{}, kTick);
+  Rng rng(5);
+  Ringing first, second;
+  first.hz = 4.4;
+  second.hz = 2.8;
+  for (int k = 0; k * kTick < 4.0; ++k) {
+    const double t = k * kTick;
+    const Eigen::Vector2d e = t < 2.0 ? first.At(t, rng) : second.At(t - 2.0, rng);
+    est.Tick(t, true, e, 1.57);
+    if (std::fabs(t - 1.9) < 0.5 * kTick) {
+      EXPECT_NEAR(est.last_fit().ring_hz, 4.4 * std::sqrt(1 - 0.04), 0.03 * 4.4);
+    }
+  }
+  EXPECT_EQ(est.accepted(), 2);
+  EXPECT_NEAR(est.last_fit().ring_hz, 2.8 * std::sqrt(1 - 0.04), 0.03 * 2.8);
+}
+
+TEST(ResonanceEstimator, BadParametersNameTheirKey) {
+  ResonanceEstimator::Params p;
+  p.second_window_s = 0.1;
+  try {
+    ResonanceEstimator est(p, kTick);
+    FAIL() << "accepted a second window shorter than the first";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("resonance_estimate.second_window_s"), std::string::npos) << e.what();
+  }
+  p = {};
+  p.box_ticks = 0;
+  EXPECT_THROW(ResonanceEstimator(p, kTick), ConfigError);
+}
+
+}  // namespace
+}  // namespace beamguide::control
