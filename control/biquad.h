@@ -44,6 +44,14 @@ class Biquad {
     return y;
   }
   void Reset() { s1_ = s2_ = 0.0; }
+  // another design's coefficients, this filter's state (a retuning in flight)
+  void TakeCoefficients(const Biquad& design) {
+    b0_ = design.b0_;
+    b1_ = design.b1_;
+    b2_ = design.b2_;
+    a1_ = design.a1_;
+    a2_ = design.a2_;
+  }
 
   // Frequency response of the digital filter at f (z = exp(j 2 pi f T)).
   std::complex<double> Response(double frequency_hz, double period_s) const {

@@ -22,6 +22,10 @@ void Controller::Params::Validate() const {
   reacquisition.Validate();
   gate.Validate();
   resonance_estimate.Validate();
+  if (resonance_estimate.schedule_ratio > 0.0 && !(follower.schedule_design_resonance_hz > 0.0)) {
+    throw ConfigError("controller.resonance_estimate.schedule_ratio > 0 needs the follower's frequency scaling "
+                      "(follower.schedule_design_resonance_hz > 0)");
+  }
 }
 
 namespace {
@@ -54,6 +58,7 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       recovery_(params.reacquisition, sensor),
       theta1_(model.geometry),
       resonance_(params.resonance_estimate, model.period_s),
+      law_resonance_hz_(params.follower.schedule_resonance_hz),
       encoder1_(model.encoder1),
       encoder2_(model.encoder2),
       theta2_reader_(encoder2_),
@@ -98,6 +103,24 @@ void Controller::Estimate(const Input& in) {
   // the free ringing is read while the follower tracks (not the recovery's own motion)
   resonance_.Tick(in.time_s, gated_.valid && supervisor_.mode() == SupervisorMode::kTracking, gated_.offset_T_m,
                   q_est_[1]);
+  if (params_.resonance_estimate.schedule_ratio > 0.0) ScheduleOnTheEstimate();
+}
+
+void Controller::ScheduleOnTheEstimate() {
+  const ResonanceEstimator::Params& p = params_.resonance_estimate;
+  if (resonance_.accepted() != schedules_seen_) {
+    schedules_seen_ = resonance_.accepted();
+    law_resonance_hz_ = std::clamp(p.schedule_ratio * resonance_.resonance_hz(), p.law_min_hz, p.law_max_hz);
+    follower_.Reschedule(law_resonance_hz_);
+  }
+  if (resonance_.rejected() != rejections_seen_) {
+    rejections_seen_ = resonance_.rejected();
+    // a ringing that grows: back to the configured (robust) law
+    if (resonance_.last_fit().damping < 0.0) {
+      law_resonance_hz_ = params_.follower.schedule_resonance_hz;
+      follower_.Reschedule(law_resonance_hz_);
+    }
+  }
 }
 
 Controller::Output Controller::Decide(const Input& in) {
@@ -215,6 +238,7 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
   out.resonance_hz = resonance_.resonance_hz();
   out.resonance_fit_hz = resonance_.last_fit().resonance_hz;
   out.resonance_fit_accepted = resonance_.last_fit().accepted;
+  out.law_resonance_hz = law_resonance_hz_;
   last_motion_ = out.qd_motion_rad_s;
   last_sent_ = out.qd_ref_rad_s();
   return out;

@@ -104,6 +104,7 @@ class Controller {
     double resonance_hz = std::numeric_limits<double>::quiet_NaN();
     double resonance_fit_hz = std::numeric_limits<double>::quiet_NaN();
     bool resonance_fit_accepted = false;
+    double law_resonance_hz = 0.0;  // the resonance the follower's law is applied at (0: no scaling)
     // what goes to the drives
     Eigen::Vector2d qd_ref_rad_s() const { return qd_motion_rad_s + dither_rad_s; }
   };
@@ -132,6 +133,8 @@ class Controller {
  private:
   Output DecideEndpoint(const Input& in);
   Output DecideJoint(const Input& in);
+  // with controller.resonance_estimate.schedule_ratio > 0: the law at the estimate
+  void ScheduleOnTheEstimate();
   static Recovery::Announced AnnouncedOf(const Input& in);
 
   Params params_;
@@ -143,6 +146,8 @@ class Controller {
   Recovery recovery_;
   Theta1Estimator theta1_;
   ResonanceEstimator resonance_;
+  double law_resonance_hz_;
+  int schedules_seen_ = 0, rejections_seen_ = 0;  // the estimator's counts already acted on
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
   MeasurementGate gate_;

@@ -80,10 +80,28 @@ EndpointFollower::EndpointFollower(const Params& params, const NominalModel& mod
       model_(model),
       encoder2_(model.encoder2),
       table_(model.encoder2.counts_per_rev) {
+  SetIntegralBounds();
+  Reset();
+}
+
+void EndpointFollower::SetIntegralBounds() {
   // the integral's clamp, max_integral_m_s / ki per axis (unused where ki = 0)
   const double ki[2] = {applied_.ki_x_per_s2, applied_.ki_y_per_s2};
   for (int i = 0; i < 2; ++i) integral_bound_m_[i] = ki[i] > 0.0 ? applied_.max_integral_m_s / ki[i] : 0.0;
-  Reset();
+}
+
+void EndpointFollower::Reschedule(double resonance_hz) {
+  if (!(params_.schedule_design_resonance_hz > 0.0)) {
+    throw ConfigError("follower: a law is rescheduled only with schedule_design_resonance_hz > 0");
+  }
+  Params p = params_;
+  p.schedule_resonance_hz = resonance_hz;
+  p.ValidateFor(model_.period_s);
+  applied_ = p.Scheduled();
+  SetIntegralBounds();
+  const Biquad bandpass = Biquad::BandPass(applied_.mode_hz, applied_.bandpass_q, model_.period_s);
+  bandpass_x_.TakeCoefficients(bandpass);
+  bandpass_y_.TakeCoefficients(bandpass);
 }
 
 void EndpointFollower::Reset() {

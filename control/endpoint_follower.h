@@ -163,11 +163,18 @@ class EndpointFollower {
   void Reset();
   // Bumpless transfer: start from the speed the previous law was sending.
   void SetPreviousOutput(const Eigen::Vector2d& qd_rad_s) { previous_qd_ = qd_rad_s; }
+  // Applies the flexible axis' law at another resonance (the design's
+  // frequency scaling; needs schedule_design_resonance_hz > 0), keeping the
+  // integral and the filters' state: the gains and the band-pass change, the
+  // motion goes on.
+  void Reschedule(double resonance_hz);
   const Params& params() const { return params_; }  // as given
   const Params& applied() const { return applied_; }  // after the schedule
   Eigen::Vector2d integral_m() const { return integral_m_; }
 
  private:
+  void SetIntegralBounds();
+
   Params params_;
   Params applied_;
   NominalModel model_;

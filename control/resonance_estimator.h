@@ -23,7 +23,7 @@
 // still offset before it can trigger again.
 //
 // The estimate is observed (the controller's output, the run's time series);
-// the follower's law is not yet rescheduled on it.
+// with schedule_ratio > 0 the controller also applies the follower's law at it.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,6 +46,12 @@ class ResonanceEstimator {
     double max_disagreement = 0.06;   // of the two windows' frequencies
     double min_hz = 2.2, max_hz = 7.5;
     double map_k0 = 1.1425, map_k1 = 0.1027;  // f_res = f_ring (k0 + k1 cos theta2), fitted on the envelope
+    // The controller's use of it (control/controller.h): 0 observes only; > 0
+    // applies the follower's law at schedule_ratio x each accepted estimate,
+    // within [law_min_hz, law_max_hz]; a fit that finds a growing ringing
+    // returns the law to the configured follower.schedule_resonance_hz.
+    double schedule_ratio = 0.0;
+    double law_min_hz = 1.7, law_max_hz = 4.37;
 
     template <class V>
     void VisitFields(V& v) {
@@ -63,6 +69,9 @@ class ResonanceEstimator {
       v("max_hz", max_hz);
       v("map_k0", map_k0);
       v("map_k1", map_k1);
+      v("schedule_ratio", schedule_ratio);
+      v("law_min_hz", law_min_hz);
+      v("law_max_hz", law_max_hz);
     }
     void Validate() const;
   };

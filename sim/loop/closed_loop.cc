@@ -285,6 +285,7 @@ class ClosedLoop {
     row.resonance_est_hz = out.resonance_hz;
     row.resonance_fit_hz = out.resonance_fit_hz;
     row.resonance_fit_accepted = out.resonance_fit_accepted;
+    row.law_resonance_hz = out.law_resonance_hz;
     return row;
   }
 

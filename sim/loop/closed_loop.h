@@ -62,6 +62,7 @@ struct LoopSample {
   // the controller's on-line resonance estimate: the last accepted, the last fit and its verdict (NaN: none)
   double resonance_est_hz = 0.0, resonance_fit_hz = 0.0;
   bool resonance_fit_accepted = false;
+  double law_resonance_hz = 0.0;  // the resonance the follower's law is applied at (0: no scaling)
 };
 
 struct LoopEvent {

@@ -52,6 +52,7 @@ const std::vector<TimeSeriesColumn>& TimeSeriesColumns() {
       {"resonance_est_hz", "Hz", "the controller's on-line estimate of the flexible axis' resonance, the last accepted (nan: none yet)", true, [](const LoopSample& r) { return CsvNumber(r.resonance_est_hz); }},
       {"resonance_fit_hz", "Hz", "the estimator's last fit, accepted or not (nan: none yet)", true, [](const LoopSample& r) { return CsvNumber(r.resonance_fit_hz); }},
       {"resonance_fit_accepted", "", "1: the last fit passed the estimator's confidence tests", true, [](const LoopSample& r) { return Flag(r.resonance_fit_accepted); }},
+      {"law_resonance_hz", "Hz", "the resonance the follower's law is applied at (0: not frequency-scaled)", true, [](const LoopSample& r) { return CsvNumber(r.law_resonance_hz); }},
   };
   // clang-format on
   return columns;

@@ -7,6 +7,8 @@
 
 #include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
+#include "beamguide/control/controller.h"
+#include "beamguide/control/endpoint_follower.h"
 
 namespace beamguide::control {
 namespace {
@@ -122,6 +124,94 @@ TEST(ResonanceEstimator, BadParametersNameTheirKey) {
   p = {};
   p.box_ticks = 0;
   EXPECT_THROW(ResonanceEstimator(p, kTick), ConfigError);
+}
+
+}  // namespace
+}  // namespace beamguide::control
+
+namespace beamguide::control {
+namespace {
+
+// A law rescheduled in flight runs the gains of a law built at that
+// resonance from the start, with its own state (integral, filters) kept:
+// after the change both give the same output for the same errors once the
+// filters' state has been made equal.
+TEST(EndpointFollowerReschedule, RunsTheGainsOfALawBuiltThere) {
+  EndpointFollower::Params p;
+  p.schedule_design_resonance_hz = 4.37;
+  p.schedule_resonance_hz = 2.72;
+  p.ki_y_per_s2 = 20.0;
+  p.damping_gain_y_per_s = 7.0;
+  EndpointFollower adapted(p, NominalModel{});
+  adapted.Reschedule(1.8);
+  EndpointFollower::Params built_there = p;
+  built_there.schedule_resonance_hz = 1.8;
+  const EndpointFollower reference(built_there, NominalModel{});
+  EXPECT_DOUBLE_EQ(adapted.applied().kp_y_per_s, reference.applied().kp_y_per_s);
+  EXPECT_DOUBLE_EQ(adapted.applied().ki_y_per_s2, reference.applied().ki_y_per_s2);
+  EXPECT_DOUBLE_EQ(adapted.applied().damping_gain_y_per_s, reference.applied().damping_gain_y_per_s);
+  EXPECT_DOUBLE_EQ(adapted.applied().mode_hz, reference.applied().mode_hz);
+  EXPECT_DOUBLE_EQ(adapted.params().schedule_resonance_hz, 2.72);  // as given
+  // same inputs from a fresh state: the same commands
+  EndpointFollower fresh_adapted(p, NominalModel{});
+  fresh_adapted.Reschedule(1.8);
+  EndpointFollower fresh_reference(built_there, NominalModel{});
+  EndpointFollower::Input in;
+  in.encoder2_count = 128;
+  for (int k = 0; k < 200; ++k) {
+    in.offset_T_m = {1e-4 * std::sin(0.1 * k), 2e-4 * std::cos(0.07 * k)};
+    const auto a = fresh_adapted.Step(in), b = fresh_reference.Step(in);
+    ASSERT_EQ(a.qd_motion_rad_s, b.qd_motion_rad_s) << "tick " << k;
+  }
+  EndpointFollower::Params unscaled;
+  EndpointFollower plain(unscaled, NominalModel{});
+  EXPECT_THROW(plain.Reschedule(2.0), ConfigError);
+}
+
+}  // namespace
+}  // namespace beamguide::control
+
+namespace beamguide::control {
+namespace {
+
+// The controller's use of the estimate: a decaying ringing reschedules the
+// law to schedule_ratio x the estimate; a later ringing that grows (the law
+// too bold for the plant) sends it back to the configured robust law.
+TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
+  Controller::Params p;
+  p.follower.schedule_design_resonance_hz = 4.37;
+  p.follower.schedule_resonance_hz = 2.72;
+  p.resonance_estimate.schedule_ratio = 0.64;
+  Controller controller(p, NominalModel{});
+  controller.Start(0, 128, {0.3, 0.75});
+  Controller::Input in;
+  in.detection_valid = in.detection_fresh = true;
+  in.beam_W_m = in.target_W_m = {0.3, 0.75};
+  Ringing decaying;  // 3 Hz, damping 0.2, from 0.5 s
+  Ringing growing;
+  growing.damping = -0.05;
+  growing.amplitude_m = 0.3e-3;
+  Rng rng(9);
+  double law_after_first = 0.0, estimate_after_first = 0.0;
+  for (int k = 0; k * kTick < 3.5; ++k) {
+    in.time_s = k * kTick;
+    in.offset_T_m = in.time_s < 2.0 ? decaying.At(in.time_s, rng) : growing.At(in.time_s - 1.5, rng);
+    in.encoder2_count = 128;
+    const Controller::Output out = controller.Step(in);
+    if (std::fabs(in.time_s - 1.9) < 0.5 * kTick) {
+      law_after_first = out.law_resonance_hz;
+      estimate_after_first = out.resonance_hz;
+    }
+    if (k * kTick >= 3.5 - kTick) {
+      std::printf("estimate %.3f Hz: law at %.3f Hz; after the growing ringing: law at %.3f Hz (fit %s)\n",
+                  estimate_after_first, law_after_first, out.law_resonance_hz,
+                  out.resonance_fit_accepted ? "accepted" : "rejected");
+      EXPECT_DOUBLE_EQ(out.law_resonance_hz, 2.72);
+      EXPECT_FALSE(out.resonance_fit_accepted);
+    }
+  }
+  EXPECT_NEAR(law_after_first, 0.64 * estimate_after_first, 1e-12);
+  EXPECT_LT(law_after_first, 2.5);
 }
 
 }  // namespace

@@ -170,6 +170,41 @@ TEST(Envelope, TheResonanceIsEstimatedOnLine) {
   }
 }
 
+// The law scheduled on that estimate (impulse_adapted_endpoint.yaml: the
+// impulse twice, the second judged): at the heavy corners it settles within
+// 0.6 s where the robust law left as it is takes 0.5-0.91 s, and beats joint
+// control where the link's own damping is low; at the light corner it is
+// faster too. The full grid is envelope_adapted.yaml.
+TEST(Envelope, AnAdaptedLawSettlesTheHeavyCorners) {
+  const std::string fixed = "controller.resonance_estimate.schedule_ratio=0";
+  auto with = [](std::vector<std::string> sets, const std::string& more) {
+    sets.push_back(more);
+    return sets;
+  };
+  std::vector<Case> cases;
+  const std::vector<std::vector<std::string>> cells = {Cell(4, 30, 0.01, 0.02), Cell(4, 150, 0.01, 0.0),
+                                                       Cell(8, 30, 0.01, 0.02)};
+  for (const auto& cell : cells) {
+    cases.push_back({"impulse_adapted_endpoint.yaml", cell, {}});
+    cases.push_back({"impulse_adapted_endpoint.yaml", with(cell, fixed), {}});
+    cases.push_back({"impulse_adapted_joint.yaml", cell, {}});
+  }
+  RunAll(cases);
+  for (std::size_t i = 0; i < cases.size(); i += 3) {
+    const RunMetrics& adapted = cases[i].metrics;
+    const RunMetrics& robust = cases[i + 1].metrics;
+    const RunMetrics& joint = cases[i + 2].metrics;
+    std::printf("[ measured ] %s: second impulse settles in %.3f s adapted, %.3f s fixed, %.3f s joint; vibration "
+                "%.4f mm\n",
+                Name(cases[i]).c_str(), adapted.settle_time_s, robust.settle_time_s, joint.settle_time_s,
+                adapted.steady_vibration_mm);
+    EXPECT_LE(adapted.settle_time_s, 0.6) << Name(cases[i]);
+    EXPECT_LT(adapted.settle_time_s, robust.settle_time_s) << Name(cases[i]);
+    EXPECT_FALSE(joint.settle_time_s <= adapted.settle_time_s) << Name(cases[i]);  // (NaN: joint never settles)
+    EXPECT_LE(adapted.steady_vibration_mm, 0.01) << Name(cases[i]);
+  }
+}
+
 // 0.1 m/s tracking (the paper's velocity step) along and across link 2 at
 // the light-payload corners, with the envelope's configuration.
 TEST(Envelope, TrackingAtConstantSpeedAtTheLightCorners) {
