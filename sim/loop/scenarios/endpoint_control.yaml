@@ -57,3 +57,9 @@ controller:
     # period: the motor steps by 2 A / w (2e-4 rad) and the tip dips 0.13 mm.
     # Ramped in over 0.1 s (and again after every law change) it does not.
     dither_ramp_s: 0.1
+  # The law adapts on line: after each ringing of the flexible axis (an impulse,
+  # a knock, a pick-up) whose resonance the controller can read with confidence,
+  # the law above is applied at 0.64 x that resonance (0.62 is what 2.72 Hz is
+  # to the paper's arm); a ringing that grows sends it back to 2.72 Hz
+  # (docs/flexible_axis.md, section 6).
+  resonance_estimate: {schedule_ratio: 0.64}

@@ -28,4 +28,6 @@ controller:
     # 4.37 Hz): the flexible axis' law is applied unscaled
     schedule_resonance_hz: 4.37
     limits: {max_accel1_rad_s2: 10, max_accel2_rad_s2: 10}
+  # (and not rescheduled on line)
+  resonance_estimate: {schedule_ratio: 0}
 metrics: {event_time_s: 0.3, accel_window_s: [0.3, 0.5], constant_window_s: [1.5, 2.5]}
