@@ -132,10 +132,9 @@ TEST(ResonanceEstimator, BadParametersNameTheirKey) {
 namespace beamguide::control {
 namespace {
 
-// A law rescheduled in flight runs the gains of a law built at that
-// resonance from the start, with its own state (integral, filters) kept:
-// after the change both give the same output for the same errors once the
-// filters' state has been made equal.
+// A law rescheduled runs the gains of a law built at that resonance from the
+// start (the same commands from the same state), and a change in flight keeps
+// the integral.
 TEST(EndpointFollowerReschedule, RunsTheGainsOfALawBuiltThere) {
   EndpointFollower::Params p;
   p.schedule_design_resonance_hz = 4.37;
@@ -163,6 +162,15 @@ TEST(EndpointFollowerReschedule, RunsTheGainsOfALawBuiltThere) {
     const auto a = fresh_adapted.Step(in), b = fresh_reference.Step(in);
     ASSERT_EQ(a.qd_motion_rad_s, b.qd_motion_rad_s) << "tick " << k;
   }
+  // in flight: the integral goes on through the change
+  EndpointFollower::Input steady;
+  steady.encoder2_count = 128;
+  steady.offset_T_m = {1e-4, 2e-4};
+  for (int k = 0; k < 100; ++k) fresh_adapted.Step(steady);
+  const Eigen::Vector2d integral = fresh_adapted.integral_m();
+  ASSERT_GT(integral.y(), 0.0);
+  fresh_adapted.Reschedule(3.5);
+  EXPECT_EQ(fresh_adapted.integral_m(), integral);
   EndpointFollower::Params unscaled;
   EndpointFollower plain(unscaled, NominalModel{});
   EXPECT_THROW(plain.Reschedule(2.0), ConfigError);
