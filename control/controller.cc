@@ -64,7 +64,22 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       theta2_reader_(encoder2_),
       gate_(params.gate, StaleAfter(params.gate, sensor, model)),
       encoder2_gate_(MaxEncoder2Step(params, model), params.gate.encoder2_max_held_ticks),
-      previous_law_(supervisor_.law()) {}
+      previous_law_(supervisor_.law()) {
+  // a law the schedule may reach must be one the control cycle can run: said now, not mid-run
+  const ResonanceEstimator::Params& r = params_.resonance_estimate;
+  if (mode_ == ControlMode::kEndpoint && r.schedule_ratio > 0.0) {
+    for (const double hz : {r.law_min_hz, r.law_max_hz}) {
+      EndpointFollower::Params reached = params_.follower;
+      reached.schedule_resonance_hz = hz;
+      try {
+        reached.ValidateFor(model.period_s);
+      } catch (const ConfigError& e) {
+        throw ConfigError("controller.resonance_estimate: the law at " + FormatValue(hz) +
+                          " Hz (law_min_hz / law_max_hz) cannot run: " + e.what());
+      }
+    }
+  }
+}
 
 void Controller::Start(std::int64_t encoder1_count, std::int64_t encoder2_count, const Eigen::Vector2d& start_W) {
   q_hold_ = {encoder1_.Angle(encoder1_count), encoder2_.Angle(encoder2_count)};

@@ -222,5 +222,25 @@ TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
   EXPECT_LT(law_after_first, 2.5);
 }
 
+// A schedule that could reach a law the control cycle cannot run is refused
+// when the controller is built, naming the key, not mid-run.
+TEST(ControllerSchedule, ALawOutOfTheCyclesReachIsRefusedAtTheStart) {
+  Controller::Params p;
+  p.follower.schedule_design_resonance_hz = 4.37;
+  p.follower.schedule_resonance_hz = 2.72;
+  p.resonance_estimate.schedule_ratio = 0.64;
+  p.resonance_estimate.law_max_hz = 2000.0;
+  try {
+    Controller controller(p, NominalModel{});
+    FAIL() << "accepted a law the 0.8 ms cycle cannot run";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("law_max_hz"), std::string::npos) << e.what();
+  }
+  p.follower.schedule_design_resonance_hz = 0.0;
+  p.follower.schedule_resonance_hz = 0.0;
+  p.resonance_estimate.law_max_hz = 4.37;
+  EXPECT_THROW(Controller(p, NominalModel{}), ConfigError);  // no frequency scaling to schedule
+}
+
 }  // namespace
 }  // namespace beamguide::control
