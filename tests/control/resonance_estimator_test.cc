@@ -182,14 +182,21 @@ TEST(EndpointFollowerReschedule, RunsTheGainsOfALawBuiltThere) {
 namespace beamguide::control {
 namespace {
 
-// The controller's use of the estimate: a decaying ringing reschedules the
-// law to schedule_ratio x the estimate; a later ringing that grows (the law
-// too bold for the plant) sends it back to the configured robust law.
-TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
+// endpoint_control.yaml's law and schedule: designed at 4.37 Hz, applied at
+// 2.72 Hz, rescheduled to 0.64 x each accepted estimate
+Controller::Params ScheduledParams() {
   Controller::Params p;
   p.follower.schedule_design_resonance_hz = 4.37;
   p.follower.schedule_resonance_hz = 2.72;
   p.resonance_estimate.schedule_ratio = 0.64;
+  return p;
+}
+
+// The controller's use of the estimate: a decaying ringing reschedules the
+// law to schedule_ratio x the estimate; a later ringing that grows (the law
+// too bold for the plant) sends it back to the configured robust law.
+TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
+  Controller::Params p = ScheduledParams();
   Controller controller(p, NominalModel{});
   controller.Start(0, 128, {0.3, 0.75});
   Controller::Input in;
@@ -225,10 +232,7 @@ TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
 // A schedule that could reach a law the control cycle cannot run is refused
 // when the controller is built, naming the key, not mid-run.
 TEST(ControllerSchedule, ALawOutOfTheCyclesReachIsRefusedAtTheStart) {
-  Controller::Params p;
-  p.follower.schedule_design_resonance_hz = 4.37;
-  p.follower.schedule_resonance_hz = 2.72;
-  p.resonance_estimate.schedule_ratio = 0.64;
+  Controller::Params p = ScheduledParams();
   p.resonance_estimate.law_max_hz = 2000.0;
   try {
     Controller controller(p, NominalModel{});
