@@ -122,20 +122,20 @@ void Controller::Estimate(const Input& in) {
 }
 
 void Controller::ScheduleOnTheEstimate() {
+  // at most one fit ends in a tick: act on each new one once
+  const int fits = resonance_.accepted() + resonance_.rejected();
+  if (fits == fits_seen_) return;
+  fits_seen_ = fits;
   const ResonanceEstimator::Params& p = params_.resonance_estimate;
-  if (resonance_.accepted() != schedules_seen_) {
-    schedules_seen_ = resonance_.accepted();
-    law_resonance_hz_ = std::clamp(p.schedule_ratio * resonance_.resonance_hz(), p.law_min_hz, p.law_max_hz);
-    follower_.Reschedule(law_resonance_hz_);
+  const ResonanceEstimator::Fit& fit = resonance_.last_fit();
+  if (fit.accepted) {
+    law_resonance_hz_ = std::clamp(p.schedule_ratio * fit.resonance_hz, p.law_min_hz, p.law_max_hz);
+  } else if (fit.damping < 0.0) {
+    law_resonance_hz_ = params_.follower.schedule_resonance_hz;  // a ringing that grows: back to the robust law
+  } else {
+    return;  // not believable: the law stays as it is
   }
-  if (resonance_.rejected() != rejections_seen_) {
-    rejections_seen_ = resonance_.rejected();
-    // a ringing that grows: back to the configured (robust) law
-    if (resonance_.last_fit().damping < 0.0) {
-      law_resonance_hz_ = params_.follower.schedule_resonance_hz;
-      follower_.Reschedule(law_resonance_hz_);
-    }
-  }
+  follower_.Reschedule(law_resonance_hz_);
 }
 
 Controller::Output Controller::Decide(const Input& in) {

@@ -57,7 +57,7 @@ class Controller {
     Supervisor::Params supervisor;
     Recovery::Params reacquisition;  // endpoint mode: prediction and search while the beam is lost
     SensorGateParams gate;           // endpoint mode: what a measurement or count must be to be used
-    ResonanceEstimator::Params resonance_estimate;  // endpoint mode: the flexible axis' resonance, observed
+    ResonanceEstimator::Params resonance_estimate;  // endpoint mode: the flexible axis' resonance, and the law on it
 
     template <class V>
     void VisitFields(V& v) {
@@ -147,7 +147,7 @@ class Controller {
   Theta1Estimator theta1_;
   ResonanceEstimator resonance_;
   double law_resonance_hz_;
-  int schedules_seen_ = 0, rejections_seen_ = 0;  // the estimator's counts already acted on
+  int fits_seen_ = 0;  // the estimator's fits already acted on
   Encoder encoder1_, encoder2_;
   EncoderInterpolator theta2_reader_;
   MeasurementGate gate_;

@@ -1,17 +1,15 @@
 #include "beamguide/control/recovery.h"
 
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 
 namespace beamguide::control {
 
 namespace {
 // a constant, not std::nan(""), which parses its string at every call (every tick here)
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}  // namespace
 
-namespace {
 std::string Fixed(double value, const char* format) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), format, value);

@@ -31,7 +31,9 @@ void ResonanceEstimator::Params::Validate() const {
 }
 
 ResonanceEstimator::ResonanceEstimator(const Params& params, double period_s)
-    : p_((params.Validate(), params)), box_s_(params.box_ticks * period_s) {
+    : p_((params.Validate(), params)),
+      box_s_(params.box_ticks * period_s),
+      baseline_follow_(box_s_ / params.baseline_time_s) {
   RequirePositive(period_s, "control period_s");
 }
 
@@ -61,10 +63,9 @@ void ResonanceEstimator::Tick(double time_s, bool valid, const Eigen::Vector2d& 
 
 void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, double theta2_rad) {
   const double z = mean_m.y();
-  const double follow = box_s_ / p_.baseline_time_s;
   switch (state_) {
     case State::kQuiet:
-      baseline_ += (z - baseline_) * follow;
+      baseline_ += (z - baseline_) * baseline_follow_;
       if (std::fabs(z - baseline_) >= 0.5 * p_.trigger_m) quiet_since_s_ = time_s;
       if (time_s - quiet_since_s_ >= p_.quiet_s) state_ = State::kIdle;
       break;
@@ -78,7 +79,7 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
         x_min_ = x_max_ = mean_m.x();
         first_done_ = false;
       } else {
-        baseline_ = boxes_ == 0 ? z : baseline_ + (z - baseline_) * follow;
+        baseline_ = boxes_ == 0 ? z : baseline_ + (z - baseline_) * baseline_follow_;
       }
       break;
     case State::kWindow: {

@@ -107,6 +107,7 @@ class ResonanceEstimator {
 
   Params p_;
   double box_s_;
+  double baseline_follow_;  // the baseline's step toward each idle box (box_s / baseline_time_s)
   // the box being filled
   int in_box_ = 0;
   Eigen::Vector2d box_sum_ = Eigen::Vector2d::Zero();
