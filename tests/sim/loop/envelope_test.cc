@@ -27,6 +27,7 @@ struct Case {
   std::string file;
   std::vector<std::string> sets;
   RunMetrics metrics;
+  RunResult result = {};  // (aggregate initialisers may leave it out)
 };
 
 std::vector<std::string> Cell(double mode_hz, double q2_deg, double damping, double backlash_deg) {
@@ -39,7 +40,8 @@ void RunAll(std::vector<Case>& cases) {
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   RunTasks(cases.size(), threads, [&](std::size_t i) {
     const Scenario s = LoadScenario(kScenarios + "/" + cases[i].file, cases[i].sets);
-    cases[i].metrics = ComputeMetrics(s, RunScenario(s));
+    cases[i].result = RunScenario(s);
+    cases[i].metrics = ComputeMetrics(s, cases[i].result);
   });
 }
 
@@ -129,44 +131,35 @@ TEST(Envelope, PayloadTakenUpMidRunIsAbsorbed) {
   EXPECT_GT(tuned_for_nominal.steady_vibration_mm, 0.05);  // the case this guards against
 }
 
-// The controller's on-line resonance estimate (observed, not yet used by the
-// law) after the impulse at the corners of mode and elbow, and after the
-// payload is taken up mid-run (6 -> 4.5 Hz), against identify's 2nd-order
-// fits of the measured tool-speed -> tip-speed response (docs/flexible_axis.md,
-// section 5: 2.69-2.74 Hz at 4 Hz, 5.98-6.07 Hz at 8 Hz; 3.13 Hz interpolated
-// for the 4.5 Hz arm). Measured: within 3% everywhere (-2.6% to +1.8%).
+// The controller's on-line resonance estimate after the impulse at the
+// corners of mode and elbow, and after the payload is taken up mid-run (6 ->
+// 4.5 Hz), against identify's 2nd-order fits of the measured tool-speed ->
+// tip-speed response (docs/flexible_axis.md, section 5: 2.69-2.74 Hz at 4 Hz,
+// 5.98-6.07 Hz at 8 Hz; 3.13 Hz interpolated for the 4.5 Hz arm). Measured:
+// within 3% everywhere (-2.6% to +1.8%).
 TEST(Envelope, TheResonanceIsEstimatedOnLine) {
-  struct Expect {
-    std::string file;
-    std::vector<std::string> sets;
-    double truth_hz;
-    double after_s;  // the estimate read at the end must have been made after this
-    RunResult result;
+  std::vector<Case> cases = {
+      {"impulse_endpoint.yaml", Cell(4, 30, 0.01, 0.02), {}, {}},
+      {"impulse_endpoint.yaml", Cell(4, 150, 0.05, 0.0), {}, {}},
+      {"impulse_endpoint.yaml", Cell(8, 30, 0.05, 0.0), {}, {}},
+      {"impulse_endpoint.yaml", Cell(8, 150, 0.01, 0.02), {}, {}},
+      {"payload_pickup.yaml", {}, {}, {}},
   };
-  std::vector<Expect> cases = {
-      {"impulse_endpoint.yaml", Cell(4, 30, 0.01, 0.02), 2.70, 0.5, {}},
-      {"impulse_endpoint.yaml", Cell(4, 150, 0.05, 0.0), 2.74, 0.5, {}},
-      {"impulse_endpoint.yaml", Cell(8, 30, 0.05, 0.0), 6.00, 0.5, {}},
-      {"impulse_endpoint.yaml", Cell(8, 150, 0.01, 0.02), 6.07, 0.5, {}},
-      {"payload_pickup.yaml", {}, 3.13, 1.0, {}},
-  };
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  RunTasks(cases.size(), threads, [&](std::size_t i) {
-    cases[i].result = RunScenario(LoadScenario(kScenarios + "/" + cases[i].file, cases[i].sets));
-  });
-  for (const Expect& c : cases) {
-    ASSERT_FALSE(c.result.samples.empty());
+  const double truth_hz[] = {2.70, 2.74, 6.00, 6.07, 3.13};
+  const double excited_at_s[] = {0.5, 0.5, 0.5, 0.5, 1.0};  // the estimate must come from after this
+  RunAll(cases);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const RunResult& r = cases[i].result;
+    ASSERT_FALSE(r.samples.empty());
     double first_estimate_s = NAN;
-    for (const LoopSample& row : c.result.samples) {
+    for (const LoopSample& row : r.samples) {
       if (std::isnan(first_estimate_s) && !std::isnan(row.resonance_est_hz)) first_estimate_s = row.time_s;
     }
-    const double estimate_hz = c.result.samples.back().resonance_est_hz;
-    std::string name = c.file;
-    for (const auto& s : c.sets) name += " " + s;
-    std::printf("[ measured ] %s: estimate %.3f Hz (at %.3f s) against %.2f Hz: %+.1f%%\n", name.c_str(),
-                estimate_hz, first_estimate_s, c.truth_hz, 100.0 * (estimate_hz / c.truth_hz - 1.0));
-    EXPECT_NEAR(estimate_hz, c.truth_hz, 0.05 * c.truth_hz) << name;
-    EXPECT_GT(first_estimate_s, c.after_s) << name;
+    const double estimate_hz = r.samples.back().resonance_est_hz;
+    std::printf("[ measured ] %s: estimate %.3f Hz (at %.3f s) against %.2f Hz: %+.1f%%\n", Name(cases[i]).c_str(),
+                estimate_hz, first_estimate_s, truth_hz[i], 100.0 * (estimate_hz / truth_hz[i] - 1.0));
+    EXPECT_NEAR(estimate_hz, truth_hz[i], 0.05 * truth_hz[i]) << Name(cases[i]);
+    EXPECT_GT(first_estimate_s, excited_at_s[i]) << Name(cases[i]);
   }
 }
 
