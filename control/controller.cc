@@ -22,6 +22,8 @@ void Controller::Params::Validate() const {
   reacquisition.Validate();
   gate.Validate();
   resonance_estimate.Validate();
+  self_test.Validate();
+  if (self_test.enabled && mode == "joint") throw ConfigError("controller.self_test is for endpoint mode");
   if (resonance_estimate.schedule_ratio > 0.0 && !(follower.schedule_design_resonance_hz > 0.0)) {
     throw ConfigError("controller.resonance_estimate.schedule_ratio > 0 needs the follower's frequency scaling "
                       "(follower.schedule_design_resonance_hz > 0)");
@@ -58,6 +60,7 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       recovery_(params.reacquisition, sensor),
       theta1_(model.geometry),
       resonance_(params.resonance_estimate, model.period_s),
+      self_test_(params.self_test, model.period_s),
       law_resonance_hz_(params.follower.schedule_resonance_hz),
       encoder1_(model.encoder1),
       encoder2_(model.encoder2),
@@ -115,8 +118,13 @@ void Controller::Estimate(const Input& in) {
     }
   }
   q_est_[0] = theta1_.theta1_rad();
-  // the free ringing is read while the follower tracks (not the recovery's own motion)
-  resonance_.Tick(in.time_s, gated_.valid && supervisor_.mode() == SupervisorMode::kTracking, gated_.offset_T_m,
+  // the free ringing is read while the follower tracks (not the recovery's own
+  // motion); the self-test reads its own, open loop
+  const bool tracking = supervisor_.mode() == SupervisorMode::kTracking;
+  if (self_test_.Tick(in.time_s, gated_.valid && tracking, gated_.offset_T_m, q_est_[1])) {
+    resonance_.Record(self_test_.fit());
+  }
+  resonance_.Tick(in.time_s, gated_.valid && tracking && !self_test_.Active(in.time_s), gated_.offset_T_m,
                   q_est_[1]);
   if (params_.resonance_estimate.schedule_ratio > 0.0) ScheduleOnTheEstimate();
 }
@@ -130,8 +138,10 @@ void Controller::ScheduleOnTheEstimate() {
   const ResonanceEstimator::Fit& fit = resonance_.last_fit();
   if (fit.accepted) {
     law_resonance_hz_ = std::clamp(p.schedule_ratio * fit.resonance_hz, p.law_min_hz, p.law_max_hz);
-  } else if (fit.damping < 0.0) {
-    law_resonance_hz_ = params_.follower.schedule_resonance_hz;  // a ringing that grows: back to the robust law
+  } else if (fit.damping < 0.0 && fit.check_damping < 0.0) {
+    // a ringing that grows over both windows (one that a second knock met
+    // inside the window only looks so in one): back to the robust law
+    law_resonance_hz_ = params_.follower.schedule_resonance_hz;
   } else {
     return;  // not believable: the law stays as it is
   }
@@ -209,6 +219,8 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     const Eigen::Vector2d v_beam_W =
         IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
     f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), v_beam_W);
+    f.y_feedback = !self_test_.Active(in.time_s);
+    f.test_speed_y_m_s = self_test_.SpeedAt(in.time_s);
     const EndpointFollower::Output step = follower_.Step(f);
     qd = step.qd_motion_rad_s;
     out.dither_rad_s = step.dither_rad_s;

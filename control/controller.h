@@ -38,6 +38,7 @@
 #include "beamguide/control/recovery.h"
 #include "beamguide/control/resonance_estimator.h"
 #include "beamguide/control/search_pattern.h"
+#include "beamguide/control/self_test.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/control/theta1_estimator.h"
 
@@ -58,6 +59,7 @@ class Controller {
     Recovery::Params reacquisition;  // endpoint mode: prediction and search while the beam is lost
     SensorGateParams gate;           // endpoint mode: what a measurement or count must be to be used
     ResonanceEstimator::Params resonance_estimate;  // endpoint mode: the flexible axis' resonance, and the law on it
+    SelfTest::Params self_test;      // endpoint mode: the resonance read at start-up, before the work
 
     template <class V>
     void VisitFields(V& v) {
@@ -70,6 +72,7 @@ class Controller {
       v.Child("reacquisition", reacquisition);
       v.Child("gate", gate);
       v.Child("resonance_estimate", resonance_estimate);
+      v.Child("self_test", self_test);
     }
     void Validate() const;  // also the blocks' own Validate()
     ControlMode control_mode() const { return mode == "joint" ? ControlMode::kJoint : ControlMode::kEndpoint; }
@@ -146,6 +149,7 @@ class Controller {
   Recovery recovery_;
   Theta1Estimator theta1_;
   ResonanceEstimator resonance_;
+  SelfTest self_test_;
   double law_resonance_hz_;
   int fits_seen_ = 0;  // the estimator's fits already acted on
   Encoder encoder1_, encoder2_;

@@ -144,6 +144,8 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   }
   out.deflection_T_m = deflection_;
   out.v_T_m_s += Eigen::Vector2d(p.damping_gain_x_per_s, p.damping_gain_y_per_s).cwiseProduct(deflection_);
+  if (!in.y_feedback) out.v_T_m_s.y() = v_ff.y();
+  out.v_T_m_s.y() += in.test_speed_y_m_s;
 
   // sin, cos of theta2 from the coarse encoder: LUT (the paper) or libm
   double s2, c2;
@@ -178,7 +180,8 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
 
   // integrate the error unless the output is limited (anti-windup)
   if (in.offset_valid && in.integrate && !limited.speed_limited && !limited.accel_limited) {
-    integral_m_ += e * model_.period_s;
+    integral_m_.x() += e.x() * model_.period_s;
+    if (in.y_feedback) integral_m_.y() += e.y() * model_.period_s;
     for (int i = 0; i < 2; ++i) {
       integral_m_[i] = ki[i] > 0.0 ? std::clamp(integral_m_[i], -integral_bound_m_[i], integral_bound_m_[i]) : 0.0;
     }

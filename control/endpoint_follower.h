@@ -143,6 +143,10 @@ class EndpointFollower {
     bool integrate = true;               // false: hold the integral (an offset held over a gap)
     std::int64_t encoder2_count = 0;
     Eigen::Vector2d beam_velocity_T_m_s = Eigen::Vector2d::Zero();  // announced, rotated into T
+    // the start-up self-test (control/self_test.h): the feedback across link 2
+    // held off (false), and a tool speed across it added to what is sent
+    bool y_feedback = true;
+    double test_speed_y_m_s = 0.0;
   };
 
   struct Output {

@@ -1,6 +1,5 @@
 #include "beamguide/control/resonance_estimator.h"
 
-#include <Eigen/Dense>
 #include <cmath>
 
 #include "beamguide/common/errors.h"
@@ -65,7 +64,7 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
   const double z = mean_m.y();
   switch (state_) {
     case State::kQuiet:
-      baseline_ += (z - baseline_) * baseline_follow_;
+      baseline_ = boxes_ == 0 ? z : baseline_ + (z - baseline_) * baseline_follow_;
       if (std::fabs(z - baseline_) >= 0.5 * p_.trigger_m) quiet_since_s_ = time_s;
       if (time_s - quiet_since_s_ >= p_.quiet_s) state_ = State::kIdle;
       break;
@@ -74,7 +73,7 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
         state_ = State::kWindow;
         window_start_s_ = time_s;
         window_cos_theta2_ = std::cos(theta2_rad);
-        s11_ = s12_ = s22_ = s1_ = s2_ = sn_ = s01_ = s02_ = s0_ = 0.0;
+        fit_.Reset();
         y_min_ = y_max_ = z;
         x_min_ = x_max_ = mean_m.x();
         first_done_ = false;
@@ -83,15 +82,7 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
       }
       break;
     case State::kWindow: {
-      s11_ += z1_ * z1_;
-      s12_ += z1_ * z2_;
-      s22_ += z2_ * z2_;
-      s1_ += z1_;
-      s2_ += z2_;
-      sn_ += 1.0;
-      s01_ += z * z1_;
-      s02_ += z * z2_;
-      s0_ += z;
+      fit_.Add(z, z1_, z2_);
       y_min_ = std::fmin(y_min_, z);
       y_max_ = std::fmax(y_max_, z);
       x_min_ = std::fmin(x_min_, mean_m.x());
@@ -100,18 +91,19 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
       constexpr double kRounding = 1e-9;
       if (!first_done_ && elapsed_s >= p_.first_window_s - kRounding) {
         first_done_ = true;
-        first_ok_ = Solve(&first_ring_hz_, &first_damping_);
+        first_ok_ = fit_.Solve(box_s_, &first_ring_hz_, &first_damping_);
         first_swing_y_ = y_max_ - y_min_;
         first_swing_x_ = x_max_ - x_min_;
       }
       if (first_done_ && elapsed_s >= p_.second_window_s - kRounding) {
         double ring2_hz = 0.0, damping2 = 0.0;
-        const bool second_ok = Solve(&ring2_hz, &damping2);
+        const bool second_ok = fit_.Solve(box_s_, &ring2_hz, &damping2);
         Fit f;
         f.at_s = time_s;
         if (first_ok_) {
           f.ring_hz = first_ring_hz_;
           f.damping = first_damping_;
+          if (second_ok) f.check_damping = damping2;
           f.resonance_hz = first_ring_hz_ * (p_.map_k0 + p_.map_k1 * window_cos_theta2_);
         }
         // the confidence: a clear, decaying, consistent oscillation of the flexible axis
@@ -119,13 +111,7 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
                      first_damping_ > 0.0 && first_damping_ < p_.max_damping &&
                      std::fabs(first_ring_hz_ / ring2_hz - 1.0) <= p_.max_disagreement &&
                      f.resonance_hz >= p_.min_hz && f.resonance_hz <= p_.max_hz;
-        last_fit_ = f;
-        if (f.accepted) {
-          estimate_hz_ = f.resonance_hz;
-          ++accepted_;
-        } else {
-          ++rejected_;
-        }
+        Count(f);
         state_ = State::kQuiet;
         quiet_since_s_ = time_s;
         baseline_ = z;
@@ -138,21 +124,21 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
   ++boxes_;
 }
 
-bool ResonanceEstimator::Solve(double* ring_hz, double* damping) const {
-  // normal equations of z_j = a1 z_(j-1) + a2 z_(j-2) + c
-  Eigen::Matrix3d m;
-  m << s11_, s12_, s1_, s12_, s22_, s2_, s1_, s2_, sn_;
-  const Eigen::Vector3d r(s01_, s02_, s0_);
-  const Eigen::Vector3d a = m.ldlt().solve(r);
-  const double a1 = a[0], a2 = a[1];
-  // complex poles inside the unit circle: rho^2 = -a2, 2 rho cos(theta) = a1
-  if (!std::isfinite(a1) || !std::isfinite(a2) || !(a2 < 0.0) || !(a1 * a1 + 4.0 * a2 < 0.0)) return false;
-  const double rho = std::sqrt(-a2);
-  const double theta = std::acos(std::fmax(-1.0, std::fmin(1.0, a1 / (2.0 * rho))));
-  const double decay = -std::log(rho);
-  *ring_hz = theta / (2.0 * M_PI * box_s_);
-  *damping = decay / std::hypot(decay, theta);
-  return true;
+void ResonanceEstimator::Record(const Fit& fit) {
+  Count(fit);
+  Restart();
+  state_ = State::kQuiet;
+  quiet_since_s_ = fit.at_s;
+}
+
+void ResonanceEstimator::Count(const Fit& fit) {
+  last_fit_ = fit;
+  if (fit.accepted) {
+    estimate_hz_ = fit.resonance_hz;
+    ++accepted_;
+  } else {
+    ++rejected_;
+  }
 }
 
 }  // namespace beamguide::control

@@ -29,6 +29,8 @@
 #include <Eigen/Core>
 #include <limits>
 
+#include "beamguide/control/ar2_fit.h"
+
 namespace beamguide::control {
 
 class ResonanceEstimator {
@@ -48,8 +50,8 @@ class ResonanceEstimator {
     double map_k0 = 1.1425, map_k1 = 0.1027;  // f_res = f_ring (k0 + k1 cos theta2), fitted on the envelope
     // The controller's use of it (control/controller.h): 0 observes only; > 0
     // applies the follower's law at schedule_ratio x each accepted estimate,
-    // within [law_min_hz, law_max_hz]; a fit that finds a growing ringing
-    // returns the law to the configured follower.schedule_resonance_hz.
+    // within [law_min_hz, law_max_hz]; a fit that finds a ringing growing over
+    // both windows returns the law to the configured follower.schedule_resonance_hz.
     double schedule_ratio = 0.0;
     double law_min_hz = 1.7, law_max_hz = 4.37;
 
@@ -81,6 +83,7 @@ class ResonanceEstimator {
     double resonance_hz = std::numeric_limits<double>::quiet_NaN();  // mapped (NaN: no oscillation found)
     double ring_hz = std::numeric_limits<double>::quiet_NaN();
     double damping = std::numeric_limits<double>::quiet_NaN();
+    double check_damping = std::numeric_limits<double>::quiet_NaN();  // of the window that checks it
     bool accepted = false;
     double at_s = std::numeric_limits<double>::quiet_NaN();  // when it was made
   };
@@ -92,6 +95,11 @@ class ResonanceEstimator {
   // free ringing).
   void Tick(double time_s, bool valid, const Eigen::Vector2d& offset_T_m, double theta2_rad);
 
+  // A fit made elsewhere (the start-up self-test, control/self_test.h) taken
+  // as this estimator's own: last_fit(), the estimate and the counts. The
+  // estimator then waits for a still offset, as after a window of its own.
+  void Record(const Fit& fit);
+
   // the last accepted estimate (NaN: none yet)
   double resonance_hz() const { return estimate_hz_; }
   const Fit& last_fit() const { return last_fit_; }
@@ -101,8 +109,7 @@ class ResonanceEstimator {
  private:
   enum class State { kIdle, kWindow, kQuiet };
   void Box(double time_s, const Eigen::Vector2d& mean_m, double theta2_rad);
-  // ring frequency and damping of the window's sums (false: no decaying oscillation)
-  bool Solve(double* ring_hz, double* damping) const;
+  void Count(const Fit& fit);
   void Restart();
 
   Params p_;
@@ -117,9 +124,9 @@ class ResonanceEstimator {
   int boxes_ = 0;
   double baseline_ = 0.0;
   State state_ = State::kIdle;
-  // the window: its start, the least-squares sums, the swings, the first fit
+  // the window: its start, the fit's sums, the swings, the first fit
   double window_start_s_ = 0.0, window_cos_theta2_ = 0.0;
-  double s11_ = 0, s12_ = 0, s22_ = 0, s1_ = 0, s2_ = 0, sn_ = 0, s01_ = 0, s02_ = 0, s0_ = 0;
+  Ar2Fit fit_;
   double y_min_ = 0, y_max_ = 0, x_min_ = 0, x_max_ = 0;
   bool first_done_ = false, first_ok_ = false;
   double first_ring_hz_ = 0.0, first_damping_ = 0.0, first_swing_y_ = 0.0, first_swing_x_ = 0.0;

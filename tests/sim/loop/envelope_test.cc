@@ -198,6 +198,46 @@ TEST(Envelope, AnAdaptedLawSettlesTheHeavyCorners) {
   }
 }
 
+// The start-up self-test (impulse_selftest_endpoint.yaml: a tool-speed
+// doublet at 0.2 s, the law adapted at 0.8 s, the paper's impulse once at
+// 1.2 s) at the corners of mode and elbow: its estimate within 7% of
+// identify's resonance (as in TheResonanceIsEstimatedOnLine), and the FIRST
+// impulse settled within 0.6 s and faster than joint control's with the
+// impulse at the same time. The full grid is envelope_selftest.yaml.
+TEST(Envelope, TheSelfTestAdaptsTheLawBeforeTheFirstImpulse) {
+  struct Corner {
+    double mode_hz, q2_deg, damping, backlash_deg, truth_hz;
+  };
+  const std::vector<Corner> corners = {{4, 30, 0.01, 0.02, 2.70}, {4, 150, 0.05, 0.0, 2.74},
+                                       {4, 60, 0.01, 0.02, 2.72}, {8, 30, 0.05, 0.0, 6.00},
+                                       {8, 150, 0.01, 0.02, 6.07}};
+  std::vector<Case> cases;
+  for (const auto& c : corners) {
+    cases.push_back({"impulse_selftest_endpoint.yaml", Cell(c.mode_hz, c.q2_deg, c.damping, c.backlash_deg), {}});
+    cases.push_back({"impulse_selftest_joint.yaml", Cell(c.mode_hz, c.q2_deg, c.damping, c.backlash_deg), {}});
+  }
+  RunAll(cases);
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Case& endpoint = cases[2 * i];
+    const RunMetrics& joint = cases[2 * i + 1].metrics;
+    // the estimate the law was adapted on: the one in place when the impulse comes
+    double estimate_hz = NAN;
+    for (const LoopSample& row : endpoint.result.samples) {
+      if (row.time_s < 1.2) estimate_hz = row.resonance_est_hz;
+    }
+    std::printf("[ measured ] %s: self-test %.3f Hz against %.2f Hz (%+.1f%%); first impulse settles in %.3f s, "
+                "joint %.3f s; vibration %.4f mm\n",
+                Name(endpoint).c_str(), estimate_hz, corners[i].truth_hz,
+                100.0 * (estimate_hz / corners[i].truth_hz - 1.0), endpoint.metrics.settle_time_s,
+                joint.settle_time_s, endpoint.metrics.steady_vibration_mm);
+    EXPECT_NEAR(estimate_hz, corners[i].truth_hz, 0.07 * corners[i].truth_hz) << Name(endpoint);
+    EXPECT_EQ(endpoint.metrics.losses, 0) << Name(endpoint);
+    EXPECT_LE(endpoint.metrics.settle_time_s, 0.6) << Name(endpoint);
+    EXPECT_FALSE(joint.settle_time_s <= endpoint.metrics.settle_time_s) << Name(endpoint);  // (NaN: never settles)
+    EXPECT_LE(endpoint.metrics.steady_vibration_mm, 0.01) << Name(endpoint);
+  }
+}
+
 // 0.1 m/s tracking (the paper's velocity step) along and across link 2 at
 // the light-payload corners, with the envelope's configuration.
 TEST(Envelope, TrackingAtConstantSpeedAtTheLightCorners) {
