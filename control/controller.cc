@@ -70,6 +70,16 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       previous_law_(supervisor_.law()) {
   // a law the schedule may reach must be one the control cycle can run: said now, not mid-run
   const ResonanceEstimator::Params& r = params_.resonance_estimate;
+  if (mode_ == ControlMode::kEndpoint && r.feedforward_ratio > 0.0) {
+    EndpointFollower::Params reached = params_.follower;
+    reached.feedforward_inverse_mode_hz = r.feedforward_ratio * std::max(r.max_hz, params_.self_test.max_hz);
+    try {
+      reached.ValidateFor(model.period_s);
+    } catch (const ConfigError& e) {
+      throw ConfigError("controller.resonance_estimate.feedforward_ratio: the model inverse it may place cannot run: " +
+                        std::string(e.what()));
+    }
+  }
   if (mode_ == ControlMode::kEndpoint && r.schedule_ratio > 0.0) {
     for (const double hz : {r.law_min_hz, r.law_max_hz}) {
       EndpointFollower::Params reached = params_.follower;
@@ -126,7 +136,10 @@ void Controller::Estimate(const Input& in) {
   }
   resonance_.Tick(in.time_s, gated_.valid && tracking && !self_test_.Active(in.time_s), gated_.offset_T_m,
                   q_est_[1]);
-  if (params_.resonance_estimate.schedule_ratio > 0.0) ScheduleOnTheEstimate();
+  if (params_.resonance_estimate.schedule_ratio > 0.0 || params_.resonance_estimate.feedforward_ratio > 0.0) {
+    ScheduleOnTheEstimate();
+  }
+  if (IsAnnounced(in.preview_W_m)) preview_.Push(in.preview_W_m, in.preview_s, model_.period_s);
 }
 
 void Controller::ScheduleOnTheEstimate() {
@@ -136,6 +149,8 @@ void Controller::ScheduleOnTheEstimate() {
   fits_seen_ = fits;
   const ResonanceEstimator::Params& p = params_.resonance_estimate;
   const ResonanceEstimator::Fit& fit = resonance_.last_fit();
+  if (fit.accepted && p.feedforward_ratio > 0.0) follower_.PlaceFeedforwardInverse(p.feedforward_ratio * fit.resonance_hz);
+  if (p.schedule_ratio <= 0.0) return;
   if (fit.accepted) {
     law_resonance_hz_ = std::clamp(p.schedule_ratio * fit.resonance_hz, p.law_min_hz, p.law_max_hz);
   } else if (fit.damping < 0.0 && fit.check_damping < 0.0) {
@@ -215,10 +230,18 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     f.offset_T_m = gated_.offset_T_m;
     f.offset_valid = gated_.valid;
     f.encoder2_count = encoder2_used_;
-    // the announced beam velocity, or with none announced the one seen
-    const Eigen::Vector2d v_beam_W =
-        IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
-    f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), v_beam_W);
+    const SinCos t12 = TableSinCos(theta1_.theta1_rad() + theta2);
+    if (preview_.ready() && IsAnnounced(in.preview_W_m)) {
+      // steer onto the path shaped with the preview (control/preview_shaper.h):
+      // the offset from the shaped path, and its velocity as the feed-forward
+      f.offset_T_m -= WorldToTool(t12, preview_.path_now_W() - preview_.shaped_W());
+      f.beam_velocity_T_m_s = WorldToTool(t12, preview_.shaped_v_W());
+    } else {
+      // the announced beam velocity, or with none announced the one seen
+      const Eigen::Vector2d v_beam_W =
+          IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
+      f.beam_velocity_T_m_s = WorldToTool(t12, v_beam_W);
+    }
     f.y_feedback = !self_test_.Active(in.time_s);
     f.test_speed_y_m_s = self_test_.SpeedAt(in.time_s);
     const EndpointFollower::Output step = follower_.Step(f);

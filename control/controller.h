@@ -35,6 +35,7 @@
 #include "beamguide/control/joint_feedback.h"
 #include "beamguide/control/measurement_gate.h"
 #include "beamguide/control/nominal_model.h"
+#include "beamguide/control/preview_shaper.h"
 #include "beamguide/control/recovery.h"
 #include "beamguide/control/resonance_estimator.h"
 #include "beamguide/control/search_pattern.h"
@@ -93,6 +94,9 @@ class Controller {
     Eigen::Vector2d path_v_W_m_s = Eigen::Vector2d::Zero();
     Eigen::Vector2d target_W_m = Eigen::Vector2d::Zero();  // the segment's final location
     SegmentAnnouncement segment;                            // level segment: its geometry and timing
+    // with guidance.preview_s > 0: where the beam will land preview_s from now
+    Eigen::Vector2d preview_W_m = NotAnnounced();
+    double preview_s = 0.0;
   };
 
   struct Output {
@@ -136,7 +140,8 @@ class Controller {
  private:
   Output DecideEndpoint(const Input& in);
   Output DecideJoint(const Input& in);
-  // with controller.resonance_estimate.schedule_ratio > 0: the law at the estimate
+  // with controller.resonance_estimate.schedule_ratio or feedforward_ratio > 0:
+  // the law, and the feed-forward's model, at the estimate
   void ScheduleOnTheEstimate();
   static Recovery::Announced AnnouncedOf(const Input& in);
 
@@ -150,6 +155,7 @@ class Controller {
   Theta1Estimator theta1_;
   ResonanceEstimator resonance_;
   SelfTest self_test_;
+  PreviewShaper preview_;
   double law_resonance_hz_;
   int fits_seen_ = 0;  // the estimator's fits already acted on
   Encoder encoder1_, encoder2_;

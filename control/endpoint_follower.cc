@@ -77,6 +77,7 @@ EndpointFollower::Params EndpointFollower::Params::Scheduled() const {
 EndpointFollower::EndpointFollower(const Params& params, const NominalModel& model)
     : params_((params.Validate(), model.Validate(), params.ValidateFor(model.period_s), params)),
       applied_(params.Scheduled()),
+      inverse_mode_hz_(params.feedforward_inverse_mode_hz),
       model_(model),
       encoder2_(model.encoder2),
       table_(model.encoder2.counts_per_rev) {
@@ -98,6 +99,7 @@ void EndpointFollower::Reschedule(double resonance_hz) {
   p.schedule_resonance_hz = resonance_hz;
   p.ValidateFor(model_.period_s);
   applied_ = p.Scheduled();
+  applied_.feedforward_inverse_mode_hz = inverse_mode_hz_;  // the model stays where it was placed
   SetIntegralBounds();
   const Biquad bandpass = Biquad::BandPass(applied_.mode_hz, applied_.bandpass_q, model_.period_s);
   bandpass_x_.TakeCoefficients(bandpass);
@@ -112,14 +114,26 @@ void EndpointFollower::Reset() {
   dither_phase_ = SineOscillator(2.0 * M_PI * applied_.dither_hz * model_.period_s);
   bandpass_x_ = Biquad::BandPass(applied_.mode_hz, applied_.bandpass_q, model_.period_s);
   bandpass_y_ = bandpass_x_;
-  feedforward_inverse_y_ = Biquad();
-  if (applied_.feedforward_inverse_mode_hz > 0.0) {
-    const double w = 2.0 * M_PI * applied_.feedforward_inverse_mode_hz;
-    const double wf = 2.0 * M_PI * applied_.feedforward_inverse_rolloff_hz;
-    feedforward_inverse_y_ = Biquad::Bilinear(1.0, 2.0 * applied_.feedforward_inverse_damping * w, w * w,
-                                              w * w / (wf * wf), 2.0 * w * w / wf, w * w,
-                                              applied_.feedforward_inverse_mode_hz, model_.period_s);
-  }
+  feedforward_inverse_y_ = FeedforwardInverse();
+}
+
+Biquad EndpointFollower::FeedforwardInverse() const {
+  if (!(applied_.feedforward_inverse_mode_hz > 0.0)) return Biquad();
+  const double w = 2.0 * M_PI * applied_.feedforward_inverse_mode_hz;
+  const double wf = 2.0 * M_PI * applied_.feedforward_inverse_rolloff_hz;
+  return Biquad::Bilinear(1.0, 2.0 * applied_.feedforward_inverse_damping * w, w * w, w * w / (wf * wf),
+                          2.0 * w * w / wf, w * w, applied_.feedforward_inverse_mode_hz, model_.period_s);
+}
+
+void EndpointFollower::PlaceFeedforwardInverse(double mode_hz) {
+  RequirePositive(mode_hz, "follower.feedforward_inverse_mode_hz");
+  Params p = params_;
+  p.feedforward_inverse_mode_hz = mode_hz;
+  p.Validate();
+  p.ValidateFor(model_.period_s);
+  inverse_mode_hz_ = mode_hz;
+  applied_.feedforward_inverse_mode_hz = mode_hz;
+  feedforward_inverse_y_.TakeCoefficients(FeedforwardInverse());
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {

@@ -172,15 +172,20 @@ class EndpointFollower {
   // integral and the filters' state: the gains and the band-pass change, the
   // motion goes on.
   void Reschedule(double resonance_hz);
+  // Moves the feed-forward's model inverse to another resonance (> 0; the
+  // filter's state kept), e.g. a measured one; Reschedule leaves it there.
+  void PlaceFeedforwardInverse(double mode_hz);
   const Params& params() const { return params_; }  // as given
   const Params& applied() const { return applied_; }  // after the schedule
   Eigen::Vector2d integral_m() const { return integral_m_; }
 
  private:
   void SetIntegralBounds();
+  Biquad FeedforwardInverse() const;  // of applied_ (identity when off)
 
   Params params_;
   Params applied_;
+  double inverse_mode_hz_;  // where the feed-forward's model inverse is (0: off)
   NominalModel model_;
   Encoder encoder2_;
   TrigTable table_;

@@ -25,6 +25,7 @@ void ResonanceEstimator::Params::Validate() const {
   RequirePositive(map_k0, k + "map_k0");
   RequireFinite(map_k1, k + "map_k1");
   RequireInRange(schedule_ratio, 0.0, 1.0, k + "schedule_ratio");
+  RequireInRange(feedforward_ratio, 0.0, 2.0, k + "feedforward_ratio");
   RequirePositive(law_min_hz, k + "law_min_hz");
   if (!(law_max_hz >= law_min_hz)) throw ConfigError(k + "law_max_hz must be at least law_min_hz");
 }

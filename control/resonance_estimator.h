@@ -54,6 +54,10 @@ class ResonanceEstimator {
     // both windows returns the law to the configured follower.schedule_resonance_hz.
     double schedule_ratio = 0.0;
     double law_min_hz = 1.7, law_max_hz = 4.37;
+    // > 0: the feed-forward's model inverse (follower.feedforward_inverse_*)
+    // is placed at feedforward_ratio x each accepted estimate (the peak of the
+    // measured response sits below the 2nd-order fit's resonance)
+    double feedforward_ratio = 0.0;
 
     template <class V>
     void VisitFields(V& v) {
@@ -74,6 +78,7 @@ class ResonanceEstimator {
       v("schedule_ratio", schedule_ratio);
       v("law_min_hz", law_min_hz);
       v("law_max_hz", law_max_hz);
+      v("feedforward_ratio", feedforward_ratio);
     }
     void Validate() const;
   };

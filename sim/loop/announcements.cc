@@ -43,6 +43,11 @@ void Announce(const GuidanceSetup& guidance, bool joint_control, const guidance:
   in.target_W_m = final ? Eigen::Vector2d(command.target_W + error) : control::NotAnnounced();
   in.path_v_W_m_s = final || joint_control ? command.v_W : control::NotAnnounced();
   in.path_p_W_m = segment || joint_control ? Eigen::Vector2d(command.p_W + error) : control::NotAnnounced();
+  if (final && guidance.preview_s > 0.0) {
+    // the program preview_s ahead, less the mirror's lag: where the beam will land then
+    in.preview_W_m = program.Sample(in.time_s + guidance.preview_s - guidance.manipulator.tau_s).p_W + error;
+    in.preview_s = guidance.preview_s;
+  }
   in.segment = control::SegmentAnnouncement{};
   if (segment && !program.segments().empty()) {
     const auto& segments = program.segments();

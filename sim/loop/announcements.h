@@ -13,6 +13,8 @@
 //   none         nothing more
 // Joint control is the conventional robot running the program itself: it
 // always gets the programmed spot and velocity.
+// With guidance.preview_s > 0 (final or segment) it also announces where the
+// beam will land preview_s ahead (the program then, less the mirror's lag).
 // guidance.announce_error_m shifts everything announced about the path (not
 // the beam): a guidance system whose announcements are wrong, to test the search.
 #pragma once

@@ -34,6 +34,10 @@ void GuidanceSetup::Validate() const {
     throw ConfigError("guidance.announce must be final, segment or none (got '" + announce + "')");
   }
   for (double x : announce_error_m) RequireFinite(x, "guidance.announce_error_m");
+  RequireNonNegative(preview_s, "guidance.preview_s");
+  if (preview_s > 0.0 && announce == "none") {
+    throw ConfigError("guidance.preview_s needs an announcing guidance system (guidance.announce is none)");
+  }
 }
 
 void SensorSetup::Validate() const {

@@ -133,6 +133,9 @@ struct GuidanceSetup {
   std::string announce = "final";
   // a fault: everything announced about the path is off by this (the beam is not)
   std::array<double, 2> announce_error_m{0.0, 0.0};
+  // > 0: it also announces where its beam will be this far ahead (the
+  // controller shapes its reference with it, control/preview_shaper.h)
+  double preview_s = 0.0;
 
   template <class V>
   void VisitFields(V& v) {
@@ -141,6 +144,7 @@ struct GuidanceSetup {
     v.Child("manipulator", manipulator);
     v("announce", announce);
     v("announce_error_m", announce_error_m);
+    v("preview_s", preview_s);
   }
   void Validate() const;
 };

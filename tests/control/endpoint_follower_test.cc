@@ -325,6 +325,32 @@ TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
   EXPECT_NEAR(std::abs(num / den), 2 * 0.22 / (1 + ratio * ratio), 0.01);
 }
 
+// The model inverse placed at another resonance in flight runs that design's
+// coefficients on its own state (the same commands as a follower built
+// there, once both are at rest), and a rescheduled law leaves it there.
+TEST(EndpointFollower, APlacedFeedForwardInverseIsTheOneBuiltThere) {
+  EndpointFollower::Params p;
+  p.feedforward_gain = 1.0;
+  p.feedforward_inverse_mode_hz = 4.1;
+  p.schedule_design_resonance_hz = 4.37;
+  p.schedule_resonance_hz = 2.72;
+  EndpointFollower placed(p, Model());
+  placed.PlaceFeedforwardInverse(2.5);
+  placed.Reschedule(2.0);
+  EndpointFollower::Params there = p;
+  there.feedforward_inverse_mode_hz = 2.5;
+  there.schedule_resonance_hz = 2.0;
+  EndpointFollower built(there, Model());
+  EXPECT_DOUBLE_EQ(placed.applied().feedforward_inverse_mode_hz, 2.5);
+  for (int k = 0; k < 400; ++k) {
+    EndpointFollower::Input in;
+    in.encoder2_count = 128;
+    in.beam_velocity_T_m_s = {0.0, k < 200 ? 0.0 : 0.02 * std::sin(0.05 * k)};
+    ASSERT_EQ(placed.Step(in).v_T_m_s, built.Step(in).v_T_m_s) << "tick " << k;
+  }
+  EXPECT_THROW(placed.PlaceFeedforwardInverse(0.0), ConfigError);
+}
+
 // A missed frame feeds back neither the error nor a stale deflection estimate.
 TEST(EndpointFollower, AMissedFrameFeedsBackNothing) {
   EndpointFollower::Params p;

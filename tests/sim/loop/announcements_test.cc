@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+
+#include "beamguide/common/errors.h"
 
 namespace beamguide::sim {
 namespace {
@@ -62,6 +65,32 @@ TEST(Announcements, EachLevelFillsOnlyWhatItAnnounces) {
   EXPECT_NEAR(in.target_W_m.y(), 0.52, 1e-12);
   EXPECT_NEAR(in.segment.end_W.y(), 0.52, 1e-12);
   EXPECT_NEAR(in.beam_W_m.y(), 0.5, 1e-12);
+}
+
+// With guidance.preview_s the guidance also tells where its beam will land
+// that far ahead: the program then, less its mirror's lag; not by default,
+// and a guidance that announces nothing cannot preview.
+TEST(Announcements, APreviewIsTheProgramAheadLessTheMirrorsLag) {
+  guidance::PathProgram program({0.4, 0.5});
+  program.Dwell(0.2).VelocityStep(0.0, 0.1, 0.0, 1.0);
+  GuidanceSetup g;
+  control::Controller::Input in;
+  in.time_s = 0.3;
+  Announce(g, false, program, program.Sample(in.time_s), true, {0.41, 0.5}, in);
+  EXPECT_FALSE(in.preview_W_m.allFinite());
+  g.preview_s = 0.2;
+  Announce(g, false, program, program.Sample(in.time_s), true, {0.41, 0.5}, in);
+  const double ahead_s = 0.3 + 0.2 - g.manipulator.tau_s;
+  EXPECT_NEAR(in.preview_W_m.x(), program.Sample(ahead_s).p_W.x(), 1e-12);
+  EXPECT_NEAR(in.preview_W_m.x(), 0.4 + 0.1 * (ahead_s - 0.2), 1e-12);
+  EXPECT_DOUBLE_EQ(in.preview_s, 0.2);
+  g.announce = "none";
+  try {
+    g.Validate();
+    FAIL() << "a preview without announcements was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("guidance.preview_s"), std::string::npos) << e.what();
+  }
 }
 
 // The search's bound from the paper's camera: W = 12.8 mm, frames of 0.8 ms read 0.3 ms later.

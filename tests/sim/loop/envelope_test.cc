@@ -263,6 +263,41 @@ TEST(Envelope, TrackingAtConstantSpeedAtTheLightCorners) {
   }
 }
 
+// The heavy corners, where the paper's velocity step rings the 4 Hz arm's
+// coupled mode into the constant-speed window (0.06-0.10 mm across link 2
+// with the law alone, envelope_tracking.yaml): with the path previewed 0.2 s
+// and the resonance read at start-up (tracking_preview_*.yaml) the RMS at
+// constant speed is within 0.05 mm, the beam is never lost, and the planned
+// offset around the step stays under the half-screen. The full grid is
+// envelope_tracking_preview.yaml.
+TEST(Envelope, TrackingWithPreviewAtTheHeavyCorners) {
+  auto at = [](double mode_hz, double q2_deg, double direction_deg) {
+    return std::vector<std::string>{"arm.link2.first_mode_hz=" + std::to_string(mode_hz),
+                                    "arm.initial_q2_deg=" + std::to_string(q2_deg),
+                                    "guidance.program.segments.1.direction_deg=" + std::to_string(direction_deg)};
+  };
+  std::vector<Case> cases = {
+      {"tracking_preview_across.yaml", at(4, 30, 120), {}},   {"tracking_preview_across.yaml", at(4, 90, 180), {}},
+      {"tracking_preview_across.yaml", at(4, 150, 240), {}},  {"tracking_preview_along.yaml", at(4, 90, 90), {}},
+      {"tracking_preview_across.yaml", at(8, 150, 240), {}},
+  };
+  std::vector<std::string> without = at(4, 90, 180);
+  without.push_back("controller.follower.schedule_resonance_hz=2.72");
+  cases.push_back({"tracking_improved_across.yaml", without, {}});
+  RunAll(cases);
+  for (std::size_t i = 0; i + 1 < cases.size(); ++i) {
+    const Case& c = cases[i];
+    std::printf("[ measured ] %s: RMS %.4f mm at constant speed, max %.3f mm\n", Name(c).c_str(),
+                c.metrics.rms_error_constant_mm, c.metrics.max_error_mm);
+    EXPECT_EQ(c.metrics.losses, 0) << Name(c);
+    EXPECT_LE(c.metrics.rms_error_constant_mm, 0.05) << Name(c);
+    EXPECT_LE(c.metrics.max_error_mm, 6.0) << Name(c);
+  }
+  const RunMetrics& law_alone = cases.back().metrics;
+  std::printf("[ measured ] without the preview: RMS %.4f mm\n", law_alone.rms_error_constant_mm);
+  EXPECT_GT(law_alone.rms_error_constant_mm, 0.05);  // the case this guards against
+}
+
 // Every sensor at the heavy corner, and the camera at 2 ms readout latency:
 // stable (settles, no vibration left), no start-up loss while the first
 // frame is still being read out.
