@@ -44,6 +44,14 @@ class Biquad {
     return y;
   }
   void Reset() { s1_ = s2_ = 0.0; }
+  // the state of a filter that has long had the input x (its output then x
+  // times the DC gain): a design changed in flight, or switched on, continues
+  // without a jump
+  void SettleAt(double x) {
+    const double y = x * (b0_ + b1_ + b2_) / (1.0 + a1_ + a2_);
+    s1_ = y - b0_ * x;
+    s2_ = b2_ * x - a2_ * y;
+  }
   // another design's coefficients, this filter's state (a retuning in flight)
   void TakeCoefficients(const Biquad& design) {
     b0_ = design.b0_;

@@ -24,6 +24,10 @@ void Controller::Params::Validate() const {
   resonance_estimate.Validate();
   self_test.Validate();
   if (self_test.enabled && mode == "joint") throw ConfigError("controller.self_test is for endpoint mode");
+  if (resonance_estimate.feedforward_ratio > 0.0 && !(follower.feedforward_gain > 0.0)) {
+    throw ConfigError("controller.resonance_estimate.feedforward_ratio > 0 places the feed-forward's model, but "
+                      "follower.feedforward_gain is 0 (no feed-forward)");
+  }
   if (resonance_estimate.schedule_ratio > 0.0 && !(follower.schedule_design_resonance_hz > 0.0)) {
     throw ConfigError("controller.resonance_estimate.schedule_ratio > 0 needs the follower's frequency scaling "
                       "(follower.schedule_design_resonance_hz > 0)");
@@ -134,12 +138,13 @@ void Controller::Estimate(const Input& in) {
   if (self_test_.Tick(in.time_s, gated_.valid && tracking, gated_.offset_T_m, q_est_[1])) {
     resonance_.Record(self_test_.fit());
   }
-  resonance_.Tick(in.time_s, gated_.valid && tracking && !self_test_.Active(in.time_s), gated_.offset_T_m,
+  resonance_.Tick(in.time_s, gated_.valid && tracking && !self_test_.Active(), gated_.offset_T_m,
                   q_est_[1]);
   if (params_.resonance_estimate.schedule_ratio > 0.0 || params_.resonance_estimate.feedforward_ratio > 0.0) {
     ScheduleOnTheEstimate();
   }
-  if (IsAnnounced(in.preview_W_m)) preview_.Push(in.preview_W_m, in.preview_s, model_.period_s);
+  previewed_ = IsAnnounced(in.preview_W_m);
+  if (previewed_) preview_.Push(in.preview_W_m, in.preview_s, model_.period_s);
 }
 
 void Controller::ScheduleOnTheEstimate() {
@@ -161,6 +166,14 @@ void Controller::ScheduleOnTheEstimate() {
     return;  // not believable: the law stays as it is
   }
   follower_.Reschedule(law_resonance_hz_);
+}
+
+void Controller::SteerOntoThePreview(const SinCos& theta12, EndpointFollower::Input& f) const {
+  if (!previewed_ || !preview_.ready()) return;
+  // onto the path shaped with the preview (control/preview_shaper.h): the
+  // offset from the shaped path, and its velocity as the feed-forward
+  f.offset_T_m -= WorldToTool(theta12, preview_.path_now_W_m() - preview_.shaped_W_m());
+  f.beam_velocity_T_m_s = WorldToTool(theta12, preview_.shaped_v_W_m_s());
 }
 
 Controller::Output Controller::Decide(const Input& in) {
@@ -231,18 +244,12 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
     f.offset_valid = gated_.valid;
     f.encoder2_count = encoder2_used_;
     const SinCos t12 = TableSinCos(theta1_.theta1_rad() + theta2);
-    if (preview_.ready() && IsAnnounced(in.preview_W_m)) {
-      // steer onto the path shaped with the preview (control/preview_shaper.h):
-      // the offset from the shaped path, and its velocity as the feed-forward
-      f.offset_T_m -= WorldToTool(t12, preview_.path_now_W() - preview_.shaped_W());
-      f.beam_velocity_T_m_s = WorldToTool(t12, preview_.shaped_v_W());
-    } else {
-      // the announced beam velocity, or with none announced the one seen
-      const Eigen::Vector2d v_beam_W =
-          IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
-      f.beam_velocity_T_m_s = WorldToTool(t12, v_beam_W);
-    }
-    f.y_feedback = !self_test_.Active(in.time_s);
+    // the announced beam velocity, or with none announced the one seen
+    const Eigen::Vector2d v_beam_W =
+        IsAnnounced(in.path_v_W_m_s) ? in.path_v_W_m_s : recovery_.BeamVelocity(in.time_s, announced);
+    f.beam_velocity_T_m_s = WorldToTool(t12, v_beam_W);
+    SteerOntoThePreview(t12, f);
+    f.y_feedback = !self_test_.Active();
     f.test_speed_y_m_s = self_test_.SpeedAt(in.time_s);
     const EndpointFollower::Output step = follower_.Step(f);
     qd = step.qd_motion_rad_s;
@@ -262,7 +269,9 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
       f.offset_valid = true;
       f.integrate = gated_.valid;  // the held offset steers, it is not integrated
       f.encoder2_count = encoder2_used_;
-      f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), ref.v_W);
+      const SinCos t12 = TableSinCos(theta1_.theta1_rad() + theta2);
+      f.beam_velocity_T_m_s = WorldToTool(t12, ref.v_W);
+      SteerOntoThePreview(t12, f);
       const EndpointFollower::Output step = follower_.Step(f);
       qd = step.qd_motion_rad_s;
       out.dither_rad_s = step.dither_rad_s;
@@ -275,7 +284,9 @@ Controller::Output Controller::DecideEndpoint(const Input& in) {
       EndpointFollower::Input f;
       f.offset_valid = false;
       f.encoder2_count = encoder2_used_;
-      f.beam_velocity_T_m_s = WorldToTool(TableSinCos(theta1_.theta1_rad() + theta2), ref.v_W);
+      const SinCos t12 = TableSinCos(theta1_.theta1_rad() + theta2);
+      f.beam_velocity_T_m_s = WorldToTool(t12, ref.v_W);
+      SteerOntoThePreview(t12, f);
       follower_.Step(f);
     }
   }

@@ -40,6 +40,7 @@
 #include "beamguide/control/resonance_estimator.h"
 #include "beamguide/control/search_pattern.h"
 #include "beamguide/control/self_test.h"
+#include "beamguide/control/sincos_table.h"
 #include "beamguide/control/supervisor.h"
 #include "beamguide/control/theta1_estimator.h"
 
@@ -144,6 +145,9 @@ class Controller {
   // the law, and the feed-forward's model, at the estimate
   void ScheduleOnTheEstimate();
   static Recovery::Announced AnnouncedOf(const Input& in);
+  // with the path previewed: the follower's offset and feed-forward taken from
+  // the shaped path instead of the beam
+  void SteerOntoThePreview(const SinCos& theta12, EndpointFollower::Input& f) const;
 
   Params params_;
   NominalModel model_;
@@ -156,6 +160,7 @@ class Controller {
   ResonanceEstimator resonance_;
   SelfTest self_test_;
   PreviewShaper preview_;
+  bool previewed_ = false;  // this tick's input announced the path ahead
   double law_resonance_hz_;
   int fits_seen_ = 0;  // the estimator's fits already acted on
   Encoder encoder1_, encoder2_;

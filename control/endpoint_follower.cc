@@ -133,7 +133,11 @@ void EndpointFollower::PlaceFeedforwardInverse(double mode_hz) {
   p.ValidateFor(model_.period_s);
   inverse_mode_hz_ = mode_hz;
   applied_.feedforward_inverse_mode_hz = mode_hz;
+  // placed in flight (the beam may be moving): the new model starts settled
+  // at the feed-forward it is given now, not with the old one's state, which
+  // would step the speed command
   feedforward_inverse_y_.TakeCoefficients(FeedforwardInverse());
+  feedforward_inverse_y_.SettleAt(last_feedforward_y_m_s_);
 }
 
 EndpointFollower::Output EndpointFollower::Step(const Input& in) {
@@ -146,6 +150,7 @@ EndpointFollower::Output EndpointFollower::Step(const Input& in) {
   Eigen::Vector2d integral_term = ki.cwiseProduct(integral_m_);
   Output out;
   Eigen::Vector2d v_ff = p.feedforward_gain * in.beam_velocity_T_m_s;
+  last_feedforward_y_m_s_ = v_ff.y();
   if (applied_.feedforward_inverse_mode_hz > 0.0) v_ff.y() = feedforward_inverse_y_.Step(v_ff.y());  // model-inverse shaping
   out.v_T_m_s = kp.cwiseProduct(e) + integral_term + v_ff;
 

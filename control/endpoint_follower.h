@@ -172,8 +172,9 @@ class EndpointFollower {
   // integral and the filters' state: the gains and the band-pass change, the
   // motion goes on.
   void Reschedule(double resonance_hz);
-  // Moves the feed-forward's model inverse to another resonance (> 0; the
-  // filter's state kept), e.g. a measured one; Reschedule leaves it there.
+  // Moves (or switches on) the feed-forward's model inverse at another
+  // resonance (> 0), e.g. a measured one, settled at the feed-forward it had
+  // last so that the command does not jump; Reschedule leaves it there.
   void PlaceFeedforwardInverse(double mode_hz);
   const Params& params() const { return params_; }  // as given
   const Params& applied() const { return applied_; }  // after the schedule
@@ -195,6 +196,7 @@ class EndpointFollower {
   // deflection estimator: band-pass per axis
   Biquad bandpass_x_, bandpass_y_;
   Biquad feedforward_inverse_y_;  // used only where feedforward_inverse_mode_hz > 0
+  double last_feedforward_y_m_s_ = 0.0;  // its last input (where a newly placed model starts)
   Eigen::Vector2d deflection_ = Eigen::Vector2d::Zero();
   std::int64_t tick_ = 0;  // ticks since the start or Reset() (the dither's ramp)
   SineOscillator dither_phase_;

@@ -23,7 +23,8 @@
 // still offset before it can trigger again.
 //
 // The estimate is observed (the controller's output, the run's time series);
-// with schedule_ratio > 0 the controller also applies the follower's law at it.
+// with schedule_ratio > 0 the controller also applies the follower's law at
+// it, and with feedforward_ratio > 0 places the feed-forward's model there.
 #pragma once
 
 #include <Eigen/Core>

@@ -47,6 +47,9 @@ void Announce(const GuidanceSetup& guidance, bool joint_control, const guidance:
     // the program preview_s ahead, less the mirror's lag: where the beam will land then
     in.preview_W_m = program.Sample(in.time_s + guidance.preview_s - guidance.manipulator.tau_s).p_W + error;
     in.preview_s = guidance.preview_s;
+  } else {
+    in.preview_W_m = control::NotAnnounced();
+    in.preview_s = 0.0;
   }
   in.segment = control::SegmentAnnouncement{};
   if (segment && !program.segments().empty()) {

@@ -91,6 +91,10 @@ void Scenario::Validate() const {
   // the search's speed against what the sensor still catches
   WithKeyPrefix("controller.", [&] { controller.reacquisition.search.Validate(SensorModelOf(sensor)); });
   WithKeyPrefix("controller.", [&] { controller.follower.ValidateFor(control_period_s); });
+  if (guidance.preview_s > 0.0 && guidance.preview_s < control_period_s) {
+    throw ConfigError("guidance.preview_s (" + FormatValue(guidance.preview_s) +
+                      " s) must be 0 or at least one control_period_s (" + FormatValue(control_period_s) + " s)");
+  }
   if (controller.control_mode() == control::ControlMode::kJoint && !arm.plant.joint1.encoder_enabled) {
     throw ConfigError("controller.mode joint needs arm.joint1.encoder_enabled: true");
   }

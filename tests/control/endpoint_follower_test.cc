@@ -325,9 +325,9 @@ TEST(EndpointFollower, FeedForwardInverseUndoesTheModelResonance) {
   EXPECT_NEAR(std::abs(num / den), 2 * 0.22 / (1 + ratio * ratio), 0.01);
 }
 
-// The model inverse placed at another resonance in flight runs that design's
-// coefficients on its own state (the same commands as a follower built
-// there, once both are at rest), and a rescheduled law leaves it there.
+// The model inverse placed at another resonance runs that design (the same
+// commands as a follower built there, from rest), a rescheduled law leaves
+// it there, and placed in flight it continues without a jump.
 TEST(EndpointFollower, APlacedFeedForwardInverseIsTheOneBuiltThere) {
   EndpointFollower::Params p;
   p.feedforward_gain = 1.0;
@@ -349,6 +349,24 @@ TEST(EndpointFollower, APlacedFeedForwardInverseIsTheOneBuiltThere) {
     ASSERT_EQ(placed.Step(in).v_T_m_s, built.Step(in).v_T_m_s) << "tick " << k;
   }
   EXPECT_THROW(placed.PlaceFeedforwardInverse(0.0), ConfigError);
+  // placed in flight, the beam at a constant 0.1 m/s: the command does not
+  // jump, whether the model was on (moved) or off (switched on)
+  EndpointFollower::Params off = p;
+  off.feedforward_inverse_mode_hz = 0.0;
+  EndpointFollower moved(p, Model()), switched_on(off, Model());
+  EndpointFollower::Input cruising;
+  cruising.encoder2_count = 128;
+  cruising.beam_velocity_T_m_s = {0.0, 0.1};
+  for (int k = 0; k < 2000; ++k) {
+    moved.Step(cruising);
+    switched_on.Step(cruising);
+  }
+  moved.PlaceFeedforwardInverse(2.4);
+  switched_on.PlaceFeedforwardInverse(2.4);
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_NEAR(moved.Step(cruising).v_T_m_s.y(), 0.1, 1e-9) << "tick " << k;
+    EXPECT_NEAR(switched_on.Step(cruising).v_T_m_s.y(), 0.1, 1e-9) << "tick " << k;
+  }
 }
 
 // A missed frame feeds back neither the error nor a stale deflection estimate.

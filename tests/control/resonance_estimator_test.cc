@@ -229,6 +229,47 @@ TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
   EXPECT_LT(law_after_first, 2.5);
 }
 
+// A second knock inside a window (a small ringing opens it, a big one comes
+// 0.3 s later) makes the first fit look like growth but not the longer one:
+// the adapted law stays. Only a ringing that grows in both windows sends it back.
+TEST(ControllerSchedule, AKnockInsideTheWindowIsNoGrowth) {
+  Controller::Params p = ScheduledParams();
+  Controller controller(p, NominalModel{});
+  controller.Start(0, 128, {0.3, 0.75});
+  Controller::Input in;
+  in.detection_valid = in.detection_fresh = true;
+  in.beam_W_m = in.target_W_m = {0.3, 0.75};
+  in.encoder2_count = 128;
+  Ringing first;   // 3 Hz from 0.5 s: an accepted estimate, the law adapted at 1.1 s
+  Ringing tail;    // a small ringing at 2.0 s opens the next window ...
+  tail.amplitude_m = 0.08e-3;
+  Ringing knock;   // ... and the knock at 2.3 s lands inside it
+  Rng rng(21);
+  ResonanceEstimator alongside(p.resonance_estimate, kTick);  // the same offsets, to see the fit itself
+  double adapted_hz = 0.0;
+  for (int k = 0; k * kTick < 3.5; ++k) {
+    in.time_s = k * kTick;
+    const double t = in.time_s;
+    Eigen::Vector2d e = first.At(t, rng);
+    if (t >= 2.0) e += tail.At(t - 1.5, rng) - first.At(t, rng) + knock.At(t - 1.8, rng);
+    in.offset_T_m = e;
+    alongside.Tick(t, true, e, M_PI / 2);
+    const Controller::Output out = controller.Step(in);
+    if (std::fabs(t - 1.9) < 0.5 * kTick) adapted_hz = out.law_resonance_hz;
+    if (k * kTick >= 3.5 - kTick) {
+      std::printf("adapted at %.3f Hz; after the knock in the window: law at %.3f Hz\n", adapted_hz,
+                  out.law_resonance_hz);
+      EXPECT_DOUBLE_EQ(out.law_resonance_hz, adapted_hz);
+    }
+  }
+  const ResonanceEstimator::Fit& f = alongside.last_fit();
+  std::printf("the window's fits: damping %.3f, then %.3f\n", f.damping, f.check_damping);
+  EXPECT_EQ(alongside.accepted() + alongside.rejected(), 2);
+  EXPECT_LT(f.damping, 0.0);  // the case: the first fit looks like growth
+  EXPECT_GE(f.check_damping, 0.0);
+  EXPECT_NE(adapted_hz, 2.72);
+}
+
 // A schedule that could reach a law the control cycle cannot run is refused
 // when the controller is built, naming the key, not mid-run.
 TEST(ControllerSchedule, ALawOutOfTheCyclesReachIsRefusedAtTheStart) {

@@ -11,7 +11,7 @@ seed: 1
 seeds_per_point: 1
 variants:
   - {name: endpoint, scenario: load_endpoint.yaml}
-  - {name: selftest, scenario: load_endpoint.yaml, set: [controller.self_test.enabled=true, duration_s=3.7, disturbances.0.time_s=1.2, metrics.event_time_s=1.2, "metrics.steady_window_s=[3.2, 3.7]"]}
+  - {name: selftest, scenario: load_endpoint.yaml, set: [controller.self_test.enabled=true, duration_s=3.7, guidance.program.segments.0.duration_s=3.7, disturbances.0.time_s=1.2, metrics.event_time_s=1.2, "metrics.steady_window_s=[3.2, 3.7]"]}
 grid:
   - {key: arm.link2.first_mode_hz, values: [4, 5, 6, 7, 8]}
   - {key: arm.initial_q2_deg, values: [30, 60, 90, 120, 150]}

@@ -17,7 +17,7 @@ variants:
      set: [sensor.type=psd, sensor.psd.beam_diameter_m=0.0006, sensor.psd.beam_power_w=0.0001, sensor.psd.sample_period_s=0.0008]}
   - {name: quad_cell, scenario: impulse_selftest_endpoint.yaml,
      set: [sensor.type=quad-cell, sensor.quad_cell.beam_diameter_m=0.0012, sensor.quad_cell.beam_power_w=0.0001,
-           sensor.quad_cell.sample_period_s=0.0008, controller.self_test.speed_m_per_s=0.005]}
+           sensor.quad_cell.sample_period_s=0.0008, controller.self_test.speed_m_s=0.005]}
 grid:
   - {key: arm.link2.first_mode_hz, values: [4, 5, 6, 7, 8]}
   - {key: arm.initial_q2_deg, values: [30, 90, 150]}

@@ -264,8 +264,8 @@ TEST(Envelope, TrackingAtConstantSpeedAtTheLightCorners) {
 }
 
 // The heavy corners, where the paper's velocity step rings the 4 Hz arm's
-// coupled mode into the constant-speed window (0.06-0.10 mm across link 2
-// with the law alone, envelope_tracking.yaml): with the path previewed 0.2 s
+// coupled mode into the constant-speed window with the law alone (the
+// campaign envelope_tracking.yaml): with the path previewed 0.2 s
 // and the resonance read at start-up (tracking_preview_*.yaml) the RMS at
 // constant speed is within 0.05 mm, the beam is never lost, and the planned
 // offset around the step stays under the half-screen. The full grid is
