@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "beamguide/common/errors.h"
+
 namespace beamguide::control {
 
 bool Ar2Fit::Solve(double sample_s, double* ring_hz, double* damping) const {
@@ -20,6 +22,21 @@ bool Ar2Fit::Solve(double sample_s, double* ring_hz, double* damping) const {
   *ring_hz = theta / (2.0 * M_PI * sample_s);
   *damping = decay / std::hypot(decay, theta);
   return true;
+}
+
+void RingingGates::Validate(const std::string& k) const {
+  RequireNonNegative(min_swing_m, k + "min_swing_m");
+  RequireInRange(max_damping, 0.0, 1.0, k + "max_damping");
+  RequireNonNegative(max_disagreement, k + "max_disagreement");
+  RequirePositive(min_hz, k + "min_hz");
+  if (!(max_hz > min_hz)) throw ConfigError(k + "max_hz must be above min_hz");
+}
+
+bool RingingGates::Believable(const Eigen::Vector2d& swing_m, double damping, double ring_hz, double check_ring_hz,
+                              double resonance_hz) const {
+  return swing_m.y() >= min_swing_m && swing_m.y() >= swing_m.x() && damping > 0.0 && damping < max_damping &&
+         std::fabs(ring_hz / check_ring_hz - 1.0) <= max_disagreement && resonance_hz >= min_hz &&
+         resonance_hz <= max_hz;
 }
 
 }  // namespace beamguide::control

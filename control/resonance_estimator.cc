@@ -17,11 +17,7 @@ void ResonanceEstimator::Params::Validate() const {
     throw ConfigError(k + "second_window_s must be at least first_window_s (got " + FormatValue(second_window_s) +
                       " and " + FormatValue(first_window_s) + ")");
   }
-  RequireNonNegative(min_swing_m, k + "min_swing_m");
-  RequireInRange(max_damping, 0.0, 1.0, k + "max_damping");
-  RequireNonNegative(max_disagreement, k + "max_disagreement");
-  RequirePositive(min_hz, k + "min_hz");
-  if (!(max_hz > min_hz)) throw ConfigError(k + "max_hz must be above min_hz");
+  Gates().Validate(k);
   RequirePositive(map_k0, k + "map_k0");
   RequireFinite(map_k1, k + "map_k1");
   RequireInRange(schedule_ratio, 0.0, 1.0, k + "schedule_ratio");
@@ -75,8 +71,8 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
         window_start_s_ = time_s;
         window_cos_theta2_ = std::cos(theta2_rad);
         fit_.Reset();
-        y_min_ = y_max_ = z;
-        x_min_ = x_max_ = mean_m.x();
+        swing_ = Swing();
+        swing_.Add({mean_m.x(), z});
         first_done_ = false;
       } else {
         baseline_ = boxes_ == 0 ? z : baseline_ + (z - baseline_) * baseline_follow_;
@@ -84,17 +80,13 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
       break;
     case State::kWindow: {
       fit_.Add(z, z1_, z2_);
-      y_min_ = std::fmin(y_min_, z);
-      y_max_ = std::fmax(y_max_, z);
-      x_min_ = std::fmin(x_min_, mean_m.x());
-      x_max_ = std::fmax(x_max_, mean_m.x());
+      swing_.Add({mean_m.x(), z});
       const double elapsed_s = time_s - window_start_s_;
       constexpr double kRounding = 1e-9;
       if (!first_done_ && elapsed_s >= p_.first_window_s - kRounding) {
         first_done_ = true;
         first_ok_ = fit_.Solve(box_s_, &first_ring_hz_, &first_damping_);
-        first_swing_y_ = y_max_ - y_min_;
-        first_swing_x_ = x_max_ - x_min_;
+        first_swing_m_ = swing_.PeakToPeak();
       }
       if (first_done_ && elapsed_s >= p_.second_window_s - kRounding) {
         double ring2_hz = 0.0, damping2 = 0.0;
@@ -108,10 +100,8 @@ void ResonanceEstimator::Box(double time_s, const Eigen::Vector2d& mean_m, doubl
           f.resonance_hz = first_ring_hz_ * (p_.map_k0 + p_.map_k1 * window_cos_theta2_);
         }
         // the confidence: a clear, decaying, consistent oscillation of the flexible axis
-        f.accepted = first_ok_ && second_ok && first_swing_y_ >= p_.min_swing_m && first_swing_y_ >= first_swing_x_ &&
-                     first_damping_ > 0.0 && first_damping_ < p_.max_damping &&
-                     std::fabs(first_ring_hz_ / ring2_hz - 1.0) <= p_.max_disagreement &&
-                     f.resonance_hz >= p_.min_hz && f.resonance_hz <= p_.max_hz;
+        f.accepted = first_ok_ && second_ok &&
+                     p_.Gates().Believable(first_swing_m_, first_damping_, first_ring_hz_, ring2_hz, f.resonance_hz);
         Count(f);
         state_ = State::kQuiet;
         quiet_since_s_ = time_s;

@@ -82,6 +82,7 @@ class ResonanceEstimator {
       v("feedforward_ratio", feedforward_ratio);
     }
     void Validate() const;
+    RingingGates Gates() const { return {min_swing_m, max_damping, max_disagreement, min_hz, max_hz}; }
   };
 
   // One window's outcome.
@@ -133,9 +134,10 @@ class ResonanceEstimator {
   // the window: its start, the fit's sums, the swings, the first fit
   double window_start_s_ = 0.0, window_cos_theta2_ = 0.0;
   Ar2Fit fit_;
-  double y_min_ = 0, y_max_ = 0, x_min_ = 0, x_max_ = 0;
+  Swing swing_;
   bool first_done_ = false, first_ok_ = false;
-  double first_ring_hz_ = 0.0, first_damping_ = 0.0, first_swing_y_ = 0.0, first_swing_x_ = 0.0;
+  double first_ring_hz_ = 0.0, first_damping_ = 0.0;
+  Eigen::Vector2d first_swing_m_ = Eigen::Vector2d::Zero();
   double quiet_since_s_ = 0.0;
 
   double estimate_hz_ = std::numeric_limits<double>::quiet_NaN();

@@ -24,11 +24,7 @@ void SelfTest::Params::Validate() const {
                       FormatValue(check_window_s) + ")");
   }
   if (box_ticks < 1) throw ConfigError(k + "box_ticks must be >= 1 (got " + std::to_string(box_ticks) + ")");
-  RequireNonNegative(min_swing_m, k + "min_swing_m");
-  RequireInRange(max_damping, 0.0, 1.0, k + "max_damping");
-  RequireNonNegative(max_disagreement, k + "max_disagreement");
-  RequirePositive(min_hz, k + "min_hz");
-  if (!(max_hz > min_hz)) throw ConfigError(k + "max_hz must be above min_hz");
+  Gates().Validate(k);
   RequireFinite(map_a, k + "map_a");
   RequirePositive(map_b, k + "map_b");
   RequireFinite(map_c, k + "map_c");
@@ -84,16 +80,8 @@ bool SelfTest::Tick(double time_s, bool tracked, const Eigen::Vector2d& offset_T
 
 void SelfTest::AddBox(const Eigen::Vector2d& mean_m, double theta2_rad) {
   const double z = mean_m.y();
-  if (boxes_ == 0) {
-    cos_theta2_ = std::cos(theta2_rad);
-    y_min_ = y_max_ = z;
-    x_min_ = x_max_ = mean_m.x();
-  } else {
-    y_min_ = std::fmin(y_min_, z);
-    y_max_ = std::fmax(y_max_, z);
-    x_min_ = std::fmin(x_min_, mean_m.x());
-    x_max_ = std::fmax(x_max_, mean_m.x());
-  }
+  if (boxes_ == 0) cos_theta2_ = std::cos(theta2_rad);
+  swing_.Add(mean_m);
   if (boxes_ >= 2) fit_sums_.Add(z, z1_, z2_);
   z2_ = z1_;
   z1_ = z;
@@ -112,10 +100,7 @@ void SelfTest::Finish(double time_s, bool whole) {
     f.resonance_hz = std::exp(p_.map_a + p_.map_b * std::log(ring_hz) + p_.map_c * cos_theta2_);
   }
   if (check_ok_) f.check_damping = check_damping_;
-  const double swing_y = y_max_ - y_min_, swing_x = x_max_ - x_min_;
-  f.accepted = ok && check_ok_ && swing_y >= p_.min_swing_m && swing_y >= swing_x && damping > 0.0 &&
-               damping < p_.max_damping && std::fabs(ring_hz / check_ring_hz_ - 1.0) <= p_.max_disagreement &&
-               f.resonance_hz >= p_.min_hz && f.resonance_hz <= p_.max_hz;
+  f.accepted = ok && check_ok_ && p_.Gates().Believable(swing_.PeakToPeak(), damping, ring_hz, check_ring_hz_, f.resonance_hz);
   fit_ = f;
 }
 

@@ -71,6 +71,7 @@ class SelfTest {
       v("map_c", map_c);
     }
     void Validate() const;
+    RingingGates Gates() const { return {min_swing_m, max_damping, max_disagreement, min_hz, max_hz}; }
   };
 
   SelfTest(const Params& params, double period_s);
@@ -105,7 +106,7 @@ class SelfTest {
   Ar2Fit fit_sums_;
   bool check_done_ = false, check_ok_ = false;
   double check_ring_hz_ = 0.0, check_damping_ = 0.0;
-  double y_min_ = 0, y_max_ = 0, x_min_ = 0, x_max_ = 0;
+  Swing swing_;
   ResonanceEstimator::Fit fit_;
 };
 
