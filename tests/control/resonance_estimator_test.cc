@@ -8,6 +8,7 @@
 #include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
 #include "beamguide/control/controller.h"
+#include "controller_fixture.h"
 #include "beamguide/control/endpoint_follower.h"
 
 namespace beamguide::control {
@@ -197,11 +198,8 @@ Controller::Params ScheduledParams() {
 // too bold for the plant) sends it back to the configured robust law.
 TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
   Controller::Params p = ScheduledParams();
-  Controller controller(p, NominalModel{});
-  controller.Start(0, 128, {0.3, 0.75});
-  Controller::Input in;
-  in.detection_valid = in.detection_fresh = true;
-  in.beam_W_m = in.target_W_m = {0.3, 0.75};
+  Controller controller = Started(p);
+  Controller::Input in = TrackedInput();
   Ringing decaying;  // 3 Hz, damping 0.2, from 0.5 s
   Ringing growing;
   growing.damping = -0.05;
@@ -234,12 +232,8 @@ TEST(ControllerSchedule, AdaptsOnADecayingRingingAndFallsBackOnAGrowingOne) {
 // the adapted law stays. Only a ringing that grows in both windows sends it back.
 TEST(ControllerSchedule, AKnockInsideTheWindowIsNoGrowth) {
   Controller::Params p = ScheduledParams();
-  Controller controller(p, NominalModel{});
-  controller.Start(0, 128, {0.3, 0.75});
-  Controller::Input in;
-  in.detection_valid = in.detection_fresh = true;
-  in.beam_W_m = in.target_W_m = {0.3, 0.75};
-  in.encoder2_count = 128;
+  Controller controller = Started(p);
+  Controller::Input in = TrackedInput();
   Ringing first;   // 3 Hz from 0.5 s: an accepted estimate, the law adapted at 1.1 s
   Ringing tail;    // a small ringing at 2.0 s opens the next window ...
   tail.amplitude_m = 0.08e-3;

@@ -9,6 +9,7 @@
 #include "beamguide/common/errors.h"
 #include "beamguide/common/rng.h"
 #include "beamguide/control/controller.h"
+#include "controller_fixture.h"
 
 namespace beamguide::control {
 namespace {
@@ -158,23 +159,24 @@ TEST(SelfTest, BadParametersNameTheirKey) {
   }
 }
 
-// In the controller: while the test runs, the offset across link 2 does not
-// reach the drives (two offsets, the same commands); after it, the law is
-// applied at schedule_ratio x the test's estimate, and the estimator does not
-// read the test's own tail as a new excitation.
-TEST(ControllerSelfTest, DrivesOpenLoopAcrossLink2AndSchedulesTheLawOnItsFit) {
+// endpoint_control.yaml's law and schedule with the self-test on
+Controller::Params SelfTestedParams() {
   Controller::Params p;
   p.follower.schedule_design_resonance_hz = 4.37;
   p.follower.schedule_resonance_hz = 2.72;
   p.resonance_estimate.schedule_ratio = 0.64;
   p.self_test.enabled = true;
-  Controller with_offset(p, NominalModel{}), without(p, NominalModel{});
-  with_offset.Start(0, 128, {0.3, 0.75});
-  without.Start(0, 128, {0.3, 0.75});
-  Controller::Input in;
-  in.detection_valid = in.detection_fresh = true;
-  in.beam_W_m = in.target_W_m = {0.3, 0.75};
-  in.encoder2_count = 128;
+  return p;
+}
+
+// In the controller: while the test runs, the offset across link 2 does not
+// reach the drives (two offsets, the same commands); after it, the law is
+// applied at schedule_ratio x the test's estimate, and the estimator does not
+// read the test's own tail as a new excitation.
+TEST(ControllerSelfTest, DrivesOpenLoopAcrossLink2AndSchedulesTheLawOnItsFit) {
+  const Controller::Params p = SelfTestedParams();
+  Controller with_offset = Started(p), without = Started(p);
+  Controller::Input in = TrackedInput();
   FreeRinging ringing;
   ringing.hz = 3.0;
   ringing.amplitude_m = 0.8e-3;  // still 0.12 mm at the test's end: above the estimator's trigger
@@ -211,17 +213,9 @@ TEST(ControllerSelfTest, DrivesOpenLoopAcrossLink2AndSchedulesTheLawOnItsFit) {
 // The beam lost in the middle of the test: the test ends there (a rejected
 // fit, the law unchanged) and the feedback across link 2 is back at once.
 TEST(ControllerSelfTest, ALossEndsTheTestAndBringsTheFeedbackBack) {
-  Controller::Params p;
-  p.follower.schedule_design_resonance_hz = 4.37;
-  p.follower.schedule_resonance_hz = 2.72;
-  p.resonance_estimate.schedule_ratio = 0.64;
-  p.self_test.enabled = true;
-  Controller a(p, NominalModel{}), b(p, NominalModel{});
-  a.Start(0, 128, {0.3, 0.75});
-  b.Start(0, 128, {0.3, 0.75});
-  Controller::Input in;
-  in.beam_W_m = in.target_W_m = {0.3, 0.75};
-  in.encoder2_count = 128;
+  const Controller::Params p = SelfTestedParams();
+  Controller a = Started(p), b = Started(p);
+  Controller::Input in = TrackedInput();
   bool fed_back = false;
   Rng rng(17);
   for (int k = 0; k * kTick < 0.8; ++k) {
