@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "beamguide/common/errors.h"
 #include "beamguide/control/sincos_table.h"
@@ -72,28 +73,26 @@ Controller::Controller(const Params& params, const NominalModel& model, const Se
       gate_(params.gate, StaleAfter(params.gate, sensor, model)),
       encoder2_gate_(MaxEncoder2Step(params, model), params.gate.encoder2_max_held_ticks),
       previous_law_(supervisor_.law()) {
-  // a law the schedule may reach must be one the control cycle can run: said now, not mid-run
+  // what the estimate may make the follower run must be something the control
+  // cycle can run: said now, not mid-run
   const ResonanceEstimator::Params& r = params_.resonance_estimate;
-  if (mode_ == ControlMode::kEndpoint && r.feedforward_ratio > 0.0) {
-    EndpointFollower::Params reached = params_.follower;
-    reached.feedforward_inverse_mode_hz = r.feedforward_ratio * std::max(r.max_hz, params_.self_test.max_hz);
+  auto require_runnable = [&](const EndpointFollower::Params& reached, const std::string& what) {
     try {
       reached.ValidateFor(model.period_s);
     } catch (const ConfigError& e) {
-      throw ConfigError("controller.resonance_estimate.feedforward_ratio: the model inverse it may place cannot run: " +
-                        std::string(e.what()));
+      throw ConfigError("controller.resonance_estimate: " + what + " cannot run: " + e.what());
     }
+  };
+  if (mode_ == ControlMode::kEndpoint && r.feedforward_ratio > 0.0) {
+    EndpointFollower::Params reached = params_.follower;
+    reached.feedforward_inverse_mode_hz = r.feedforward_ratio * std::max(r.max_hz, params_.self_test.max_hz);
+    require_runnable(reached, "the model inverse feedforward_ratio may place");
   }
   if (mode_ == ControlMode::kEndpoint && r.schedule_ratio > 0.0) {
     for (const double hz : {r.law_min_hz, r.law_max_hz}) {
       EndpointFollower::Params reached = params_.follower;
       reached.schedule_resonance_hz = hz;
-      try {
-        reached.ValidateFor(model.period_s);
-      } catch (const ConfigError& e) {
-        throw ConfigError("controller.resonance_estimate: the law at " + FormatValue(hz) +
-                          " Hz (law_min_hz / law_max_hz) cannot run: " + e.what());
-      }
+      require_runnable(reached, "the law at " + FormatValue(hz) + " Hz (law_min_hz / law_max_hz)");
     }
   }
 }
