@@ -231,6 +231,17 @@ ArmState ArmPlant::State() const {
   return out;
 }
 
+Eigen::Isometry3d ArmPlant::TipPose() const {
+  const Impl& s = *impl_;
+  Eigen::Vector2d p_tip;
+  double a_tip = 0.0;
+  s.mp->chain.EndPose(s.q, &p_tip, &a_tip);
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.linear() = Eigen::AngleAxisd(a_tip, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  x.translation() = Eigen::Vector3d(p_tip.x(), p_tip.y(), s.p.geometry.tip_height_m);
+  return x;
+}
+
 ArmPlant::Energy ArmPlant::ComputeEnergy() const {
   const Impl& s = *impl_;
   Energy e;

@@ -290,6 +290,8 @@ class ArmPlant {
   void Advance(double duration_s);
 
   ArmState State() const;
+  // State().X_WT alone (the same bits), for a caller that needs only the tip.
+  Eigen::Isometry3d TipPose() const;
   Energy ComputeEnergy() const;
   // Hinge angles of link 2 and their modal coordinates (locked-joint modes,
   // mass-normalised: eta = Phi^T M phi).

@@ -33,6 +33,17 @@ Eigen::Vector2d PlanarChain::EndPoint(const Eigen::VectorXd& q) const {
   return h.back();
 }
 
+void PlanarChain::EndPose(const Eigen::VectorXd& q, Eigen::Vector2d* end, double* angle) const {
+  double a = 0.0;
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  for (int j = 0; j < size(); ++j) {
+    a += bodies_[static_cast<size_t>(j)].joint_offset_rad + q[j];
+    p += bodies_[static_cast<size_t>(j)].length_m * Dir(a);
+  }
+  *end = p;
+  *angle = a;
+}
+
 double PlanarChain::EndAngle(const Eigen::VectorXd& q) const {
   double a = 0.0;
   for (int j = 0; j < size(); ++j) a += bodies_[static_cast<size_t>(j)].joint_offset_rad + q[j];

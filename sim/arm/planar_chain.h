@@ -36,6 +36,9 @@ class PlanarChain {
   void Kinematics(const Eigen::VectorXd& q, std::vector<Eigen::Vector2d>* hinges,
                   std::vector<double>* angles) const;
   Eigen::Vector2d EndPoint(const Eigen::VectorXd& q) const;
+  // The end point and the last body's angle, bit for bit those of
+  // Kinematics, without its lists (the loop asks every physics step).
+  void EndPose(const Eigen::VectorXd& q, Eigen::Vector2d* end, double* angle) const;
   double EndAngle(const Eigen::VectorXd& q) const;
 
   // Joint torques equivalent to the planar force f_W applied at the end point.

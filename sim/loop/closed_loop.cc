@@ -231,16 +231,17 @@ class ClosedLoop {
       const guidance::BeamRay ray = manipulator_.Step(h, program_.Sample(t_step));
       const auto p0 = Clock::now();
       plant_.Step();
-      const ArmState after = plant_.State();
+      const Eigen::Isometry3d X_WT = plant_.TipPose();
       physics_s += Seconds(p0, Clock::now());
       if (recording_) {
+        const ArmState after = plant_.State();
         context_.q1_rad = after.q_rad[0];
         context_.q2_rad = after.q_rad[1];
         context_.beam_x_m = manipulator_.landing_W().x();
         context_.beam_y_m = manipulator_.landing_W().y();
         context_.mode = controller_.mode() == control::ControlMode::kEndpoint ? control::ToString(mode_) : "joint";
       }
-      sensor_->OnPhysicsStep(t_step + h, h, IntersectBeam(ray, after.X_WT, detector_geometry_));
+      sensor_->OnPhysicsStep(t_step + h, h, IntersectBeam(ray, X_WT, detector_geometry_));
     }
     return physics_s;
   }

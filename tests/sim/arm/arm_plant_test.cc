@@ -394,6 +394,7 @@ TEST(ArmPlant, BulletTipAgreesWithTheChainKinematics) {
     plant.Advance(0.05);
     const ArmState s = plant.State();
     EXPECT_NEAR((plant.TipPositionFromBullet() - s.X_WT.translation().head<2>()).norm(), 0.0, 1e-12);
+    EXPECT_TRUE(plant.TipPose().matrix() == s.X_WT.matrix());  // the loop's shortcut: the same bits
   }
   EXPECT_GT(std::fabs(plant.State().tip_deflection_m), 1e-5);  // really bending
 }
