@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -323,6 +324,144 @@ TEST(CameraRenderer, AWindowRenderedAloneIsTheSameBytesAsInTheWholeFrame) {
   }
   // every case, frame and window that meets the frame was compared
   EXPECT_GE(compared, 3 * 6 * 10);
+}
+
+// The bytes themselves, pinned: FNV-1a of the rendered pixels (and the
+// saturated-pixel and sub-step counts) of 8 frames x 13 windows with the
+// counter generator and 4 whole frames with the sequential one, for noises,
+// spots and sizes that take every path of the per-pixel model. The hashes are
+// those of the renderer before its counter path was batched and vectorised;
+// they pin the generators' bytes on glibc x86-64 (std::exp, std::log of
+// another libm may round differently).
+TEST(CameraRenderer, FramesKeepTheirBytes) {
+  struct Fnv1a {
+    std::uint64_t h = 1469598103934665603ull;
+    void Add(const void* p, std::size_t n) {
+      for (std::size_t i = 0; i < n; ++i) {
+        h ^= static_cast<const unsigned char*>(p)[i];
+        h *= 1099511628211ull;
+      }
+    }
+  };
+  struct Case {
+    const char* name;
+    void (*edit)(CameraRenderer::Params&);
+    BeamHit a, b;
+    std::uint64_t hash;
+  };
+  const BeamHit centre = Hit(0.11e-3, -0.07e-3);
+  const BeamHit loop_a = Hit(0.031e-3, -0.022e-3), loop_b = Hit(0.033e-3, -0.022e-3);
+  using P = CameraRenderer::Params;
+  const std::vector<Case> cases = {
+      {"defaults", [](P&) {}, centre, centre, 0x63ff8f6e6df67bc9ull},
+      // the closed loop's spot (bench/optics_bench BM_CameraFrame128Loop)
+      {"loop",
+       [](P& p) {
+         p.beam_diameter_m = 0.6e-3;
+         p.beam_power_w = 0.3e-3;
+       },
+       loop_a, loop_b, 0x2c19db52d92f9b00ull},
+      {"loop, row noise",
+       [](P& p) {
+         p.beam_diameter_m = 0.6e-3;
+         p.beam_power_w = 0.3e-3;
+         p.row_noise_e = 5.0;
+       },
+       loop_a, loop_b, 0xf604ad01903cf972ull},
+      {"no shot noise", [](P& p) { p.shot_noise = false; }, centre, centre, 0xcbeb8b20e935d9a2ull},
+      {"no read noise", [](P& p) { p.read_noise_e = 0.0; }, centre, centre, 0x7e62c91a2529482full},
+      {"hot pixels", [](P& p) { p.hot_pixel_fraction = 0.05; }, centre, centre, 0x7cfeef1ca329fdf8ull},
+      {"reflection", [](P& p) { p.reflection_relative_intensity = 0.05; }, centre, centre, 0x3068602bbf65024eull},
+      {"saturated core", [](P& p) { p.beam_power_w = 5e-3; }, centre, centre, 0x514fdc9c15bd881dull},
+      {"full scale before full well",
+       [](P& p) {
+         p.beam_power_w = 2e-3;
+         p.full_well_e = 60000;
+         p.gain_e_per_adu = 4.0;
+         p.bit_depth = 10;
+       },
+       centre, centre, 0xb748ddf498dad076ull},
+      {"fast blur, all noise",
+       [](P& p) {
+         p.row_noise_e = 4.0;
+         p.hot_pixel_fraction = 0.01;
+         p.reflection_relative_intensity = 0.1;
+         p.camera.width_px = 100;
+       },
+       Hit(-0.5e-3, 0.0), Hit(0.5e-3, 0.1e-3), 0x2cb05f0534d2cb37ull},
+      {"very fast",
+       [](P& p) {
+         p.beam_diameter_m = 0.6e-3;
+         p.beam_power_w = 0.3e-3;
+         p.hot_pixel_fraction = 0.01;
+       },
+       Hit(-2e-3, -1e-3), Hit(2e-3, 1.5e-3), 0xc6a76932c6bdfa28ull},
+      {"at the frame's corner",
+       [](P& p) {
+         p.row_noise_e = 3.0;
+         p.hot_pixel_fraction = 0.01;
+       },
+       Hit(-6.3e-3, -6.3e-3), Hit(-6.2e-3, -6.3e-3), 0xc2b1c01ed8465f00ull},
+      {"odd size",
+       [](P& p) {
+         p.camera.width_px = 67;
+         p.camera.height_px = 53;
+         p.camera.field_of_view_x_m = 67 * 0.1e-3;
+         p.row_noise_e = 2.0;
+         p.hot_pixel_fraction = 0.02;
+       },
+       centre, Hit(0.3e-3, 0.1e-3), 0x6eaa2e3233dd3f38ull},
+      {"threshold 0",
+       [](P& p) {
+         p.exact_noise_threshold_e = 0.0;
+         p.hot_pixel_fraction = 0.01;
+       },
+       centre, centre, 0xea0703092a73efbcull},
+      {"beam off", [](P&) {}, BeamHit{}, BeamHit{}, 0xe4bf4f726c8881e4ull},
+  };
+  const std::vector<cv::Rect> windows = {cv::Rect(),
+                                         cv::Rect(52, 52, 25, 25),
+                                         cv::Rect(60, 60, 9, 9),
+                                         cv::Rect(0, 0, 13, 7),
+                                         cv::Rect(120, 121, 30, 30),
+                                         cv::Rect(57, 59, 25, 25),
+                                         cv::Rect(64, 63, 1, 1),
+                                         cv::Rect(3, 70, 122, 2),
+                                         cv::Rect(-5, -5, 140, 140),
+                                         cv::Rect(0, 0, 25, 25),
+                                         cv::Rect(103, 103, 25, 25),
+                                         cv::Rect(7, 9, 17, 30),
+                                         cv::Rect(61, 55, 8, 20)};
+  for (const Case& c : cases) {
+    CameraRenderer::Params p;
+    c.edit(p);
+    Fnv1a hash;
+    const CameraRenderer cam(p, Rng(5));
+    const Rng stream = Rng(17).Split("frames");
+    const cv::Rect frame(0, 0, p.camera.width_px, p.camera.height_px);
+    for (std::int64_t index : std::vector<std::int64_t>{0, 1, 2, 3, 7, 100, 4097, 123456789012}) {
+      for (const cv::Rect& w : windows) {
+        Rng rng = stream;
+        CameraRender out;
+        cam.RenderInto(c.a, c.b, index, 0.0, rng, out, w);
+        const cv::Rect r = (w.empty() ? frame : w) & frame;
+        for (int y = r.y; y < r.y + r.height; ++y) hash.Add(out.frame.image.ptr<std::uint16_t>(y) + r.x, 2 * r.width);
+        hash.Add(&out.saturated_pixels, sizeof(int));
+        hash.Add(&out.substeps, sizeof(int));
+      }
+    }
+    p.noise_generator = "sequential";
+    const CameraRenderer seq(p, Rng(5));
+    Rng rng(23);
+    for (int k = 0; k < 4; ++k) {
+      CameraRender out;
+      seq.RenderInto(c.a, c.b, k, 0.0, rng, out);
+      hash.Add(out.frame.image.data, out.frame.image.total() * 2);
+      hash.Add(&out.saturated_pixels, sizeof(int));
+      hash.Add(&out.substeps, sizeof(int));
+    }
+    EXPECT_EQ(hash.h, c.hash) << c.name << ": 0x" << std::hex << hash.h;
+  }
 }
 
 TEST(CameraRenderer, CounterFramesDifferByIndexAndSequentialKeepsTheStreamOfBefore) {
