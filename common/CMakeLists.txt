@@ -1,5 +1,5 @@
 beamguide_module(beamguide_common common
-  SOURCES atomic_file.cc config_reader.cc revision.cc sha256.cc share_dir.cc task_pool.cc
+  SOURCES atomic_file.cc config_reader.cc philox.cc revision.cc sha256.cc share_dir.cc task_pool.cc
   PUBLIC yaml-cpp
   PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_definitions(beamguide_common PUBLIC BEAMGUIDE_VERSION="${PROJECT_VERSION}")

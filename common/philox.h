@@ -12,8 +12,10 @@
 // for the small means the renderers need.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "beamguide/common/polar_normal.h"
@@ -24,24 +26,30 @@ namespace beamguide {
 struct Philox4x32 {
   using Counter = std::array<std::uint32_t, 4>;
   using Key = std::array<std::uint32_t, 2>;
+  static constexpr std::uint32_t kM0 = 0xD2511F53u, kM1 = 0xCD9E8D57u;  // the round's multipliers
+  static constexpr std::uint32_t kW0 = 0x9E3779B9u, kW1 = 0xBB67AE85u;  // the key schedule's steps
 
   static constexpr Counter Block(const Counter& c, const Key& k) {
     // locals, not the arrays, keep the rounds in registers
     std::uint32_t c0 = c[0], c1 = c[1], c2 = c[2], c3 = c[3], k0 = k[0], k1 = k[1];
     for (int r = 0; r < 10; ++r) {
-      const std::uint64_t p0 = std::uint64_t{0xD2511F53u} * c0;
-      const std::uint64_t p1 = std::uint64_t{0xCD9E8D57u} * c2;
+      const std::uint64_t p0 = std::uint64_t{kM0} * c0;
+      const std::uint64_t p1 = std::uint64_t{kM1} * c2;
       const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ c1 ^ k0;
       const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ c3 ^ k1;
       c1 = static_cast<std::uint32_t>(p1);
       c3 = static_cast<std::uint32_t>(p0);
       c0 = n0;
       c2 = n2;
-      k0 += 0x9E3779B9u;  // the key schedule: a Weyl sequence
-      k1 += 0xBB67AE85u;
+      k0 += kW0;  // the key schedule: a Weyl sequence
+      k1 += kW1;
     }
     return {c0, c1, c2, c3};
   }
+
+  // out[i] = Block(in[i], k) for i < n: many independent blocks at a time, in
+  // vector registers where the CPU has them (philox.cc); the same bits as Block.
+  static void Blocks(const Counter* in, Counter* out, std::size_t n, const Key& k);
 
   // A key from a named stream: its next 64 bits, the stream itself not advanced.
   static Key KeyOf(const Rng& stream) {
@@ -54,6 +62,9 @@ struct Philox4x32 {
 class CounterStream {
  public:
   CounterStream(const Philox4x32::Key& key, const Philox4x32::Counter& base) : key_(key), base_(base) {}
+  // The same stream, its first block already computed (Philox4x32::Block(base, key)).
+  CounterStream(const Philox4x32::Key& key, const Philox4x32::Counter& base, const Philox4x32::Counter& first)
+      : key_(key), base_(base), block_(first), draws_(1), next_(0) {}
 
   // 64 random bits.
   std::uint64_t operator()() {
@@ -73,7 +84,7 @@ class CounterStream {
   static constexpr double kMaxPoissonMean = 64.0;
   std::int64_t Poisson(double mean) {
     if (!(mean > 0.0)) return 0;
-    mean = std::fmin(mean, kMaxPoissonMean);
+    mean = std::min(mean, kMaxPoissonMean);  // std::fmin's NaN care is a call; mean > 0 here
     const double u = Uniform();
     double p = std::exp(-mean), cdf = p;
     std::int64_t k = 0;
