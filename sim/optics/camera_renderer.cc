@@ -78,6 +78,7 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
   background_e_ = (p.ambient_e_per_px_per_s + p.dark_current_e_per_s) * p.exposure_s;
   hot_e_ = (p.ambient_e_per_px_per_s + p.hot_pixel_dark_e_per_s) * p.exposure_s;
   adc_max_ = static_cast<double>((1 << p.bit_depth) - 1);
+  inv_gain_ = 1.0 / p.gain_e_per_adu;
 
   // hot pixels: a fixed pattern, distinct positions
   const int n_px = p.camera.width_px * p.camera.height_px;
@@ -372,8 +373,7 @@ std::uint16_t CameraRenderer::FaintPixel(double signal_e, G& rng) const {
   const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
   const double bg = background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
   const double x = bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(signal_e)) : signal_e);
-  const double inv_gain = 1.0 / params_.gain_e_per_adu;
-  const double adu = std::floor(x * inv_gain + params_.black_level_adu + 0.5);
+  const double adu = std::floor(x * inv_gain_ + params_.black_level_adu + 0.5);
   return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
 }
 
@@ -441,66 +441,20 @@ namespace {
 constexpr std::uint32_t kBackgroundDraws = 0u;
 constexpr std::uint32_t kPixelDraws = 1u << 28;
 constexpr std::uint32_t kRowDraws = 2u << 28;
+constexpr int kBatch = 64;  // Philox blocks computed together
 }  // namespace
 
 void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender& out, const cv::Rect& r) const {
   const int w = params_.camera.width_px;
   cv::Mat& img = out.frame.image;
-  const Philox4x32::Key key = Philox4x32::KeyOf(stream);
   const auto index = static_cast<std::uint64_t>(out.frame.index);
-  const auto f0 = static_cast<std::uint32_t>(index), f1 = static_cast<std::uint32_t>(index >> 32);
-  const std::uint16_t* table = background_table_.data();
-
-  // background: 16 bits per pixel, 8 pixels of a row per Philox block
-  const int groups_per_row = (w + 7) / 8;
-  const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8;
-  for (int v = r.y; v < r.y + r.height; ++v) {
-    std::uint16_t* row = img.ptr<std::uint16_t>(v);
-    const auto row_group = static_cast<std::uint32_t>(v * groups_per_row);
-    for (int g = g0; g <= g1; ++g) {
-      const Philox4x32::Counter b =
-          Philox4x32::Block({f0, f1, row_group + static_cast<std::uint32_t>(g), kBackgroundDraws}, key);
-      const int u0 = std::max(r.x, 8 * g), u1 = std::min(r.x + r.width, 8 * g + 8);
-      if (u0 == 8 * g && u1 == 8 * g + 8) {  // a whole block: no lane arithmetic
-        std::uint16_t* d = row + 8 * g;
-        for (int k = 0; k < 4; ++k) {
-          d[2 * k] = table[b[k] & 0xffffu];
-          d[2 * k + 1] = table[b[k] >> 16];
-        }
-        continue;
-      }
-      for (int u = u0; u < u1; ++u) {
-        const int lane = u - 8 * g;
-        row[u] = table[(b[lane >> 1] >> (16 * (lane & 1))) & 0xffffu];
-      }
-    }
-  }
-  auto pixel_stream = [&](int idx) {
-    return CounterStream(key, {f0, f1, static_cast<std::uint32_t>(idx), kPixelDraws});
-  };
-  // the spot window's pixels inside r: the per-pixel model where there is signal
+  const CounterFrame f{Philox4x32::KeyOf(stream), static_cast<std::uint32_t>(index),
+                       static_cast<std::uint32_t>(index >> 32)};
+  const Philox4x32::Key& key = f.key;
+  const std::uint32_t f0 = f.f0, f1 = f.f1;
+  CounterBackground(f, img, r);
+  if (n_spots > 0) CounterSignal(f, out, r);
   const int ww = wu1_ - wu0_;
-  const int su0 = std::max(r.x, wu0_), su1 = std::min(r.x + r.width, wu1_);
-  const int sv0 = std::max(r.y, wv0_), sv1 = std::min(r.y + r.height, wv1_);
-  const bool have_signal = n_spots > 0 && su0 < su1 && sv0 < sv1;
-  for (int v = sv0; have_signal && v < sv1; ++v) {
-    const double* sig_row = window_.data() + static_cast<std::size_t>(v - wv0_) * ww;
-    std::uint16_t* dst = img.ptr<std::uint16_t>(v);
-    for (int u = su0; u < su1; ++u) {
-      const double sig = sig_row[u - wu0_];
-      if (sig < params_.exact_noise_threshold_e) continue;
-      const int idx = v * w + u;
-      const bool hot = hot_mask_[idx] != 0;
-      CounterStream s = pixel_stream(idx);
-      if (sig < 30.0 && !hot) {
-        dst[u] = FaintPixel(sig, s);
-        continue;
-      }
-      bool sat = false;
-      dst[u] = DrawPixel(sig + (hot ? hot_e_ : background_e_), s, sat);
-      out.saturated_pixels += sat;
-    }
-  }
   // hot pixels inside r that the spot did not cover
   for (const int idx : hot_pixels_) {
     const int u = idx % w, v = idx / w;
@@ -509,7 +463,7 @@ void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender&
         window_[static_cast<std::size_t>(v - wv0_) * ww + (u - wu0_)] >= params_.exact_noise_threshold_e) {
       continue;
     }
-    CounterStream s = pixel_stream(idx);
+    CounterStream s(key, {f0, f1, static_cast<std::uint32_t>(idx), kPixelDraws});
     bool sat = false;
     img.ptr<std::uint16_t>(v)[u] = DrawPixel(hot_e_, s, sat);
     out.saturated_pixels += sat;
@@ -527,6 +481,87 @@ void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender&
       }
     }
   }
+}
+
+// background: 16 bits per pixel, 8 pixels of a row per Philox block; the
+// blocks of r, row after row, computed kBatch at a time
+void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, const cv::Rect& r) const {
+  const std::uint16_t* table = background_table_.data();
+  const int groups_per_row = (params_.camera.width_px + 7) / 8;
+  const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8, n_groups = g1 - g0 + 1;
+  const int n_blocks = n_groups * r.height;
+  Philox4x32::Counter counters[kBatch], blocks[kBatch];
+  for (int t0 = 0; t0 < n_blocks; t0 += kBatch) {
+    const int n = std::min(kBatch, n_blocks - t0);
+    for (int t = 0; t < n; ++t) {
+      const int v = r.y + (t0 + t) / n_groups, g = g0 + (t0 + t) % n_groups;
+      counters[t] = {f.f0, f.f1, static_cast<std::uint32_t>(v * groups_per_row + g), kBackgroundDraws};
+    }
+    Philox4x32::Blocks(counters, blocks, n, f.key);
+    for (int t = 0; t < n; ++t) {
+      const int v = r.y + (t0 + t) / n_groups, g = g0 + (t0 + t) % n_groups;
+      const Philox4x32::Counter& b = blocks[t];
+      std::uint16_t* row = img.ptr<std::uint16_t>(v);
+      const int u0 = std::max(r.x, 8 * g), u1 = std::min(r.x + r.width, 8 * g + 8);
+      if (u0 == 8 * g && u1 == 8 * g + 8) {  // a whole block: no lane arithmetic
+        std::uint16_t* d = row + 8 * g;
+        for (int k = 0; k < 4; ++k) {
+          d[2 * k] = table[b[k] & 0xffffu];
+          d[2 * k + 1] = table[b[k] >> 16];
+        }
+        continue;
+      }
+      for (int u = u0; u < u1; ++u) {
+        const int lane = u - 8 * g;
+        row[u] = table[(b[lane >> 1] >> (16 * (lane & 1))) & 0xffffu];
+      }
+    }
+  }
+}
+
+// the spot window's pixels inside r: the per-pixel model where there is
+// signal; the first blocks of their streams computed kBatch at a time
+void CameraRenderer::CounterSignal(const CounterFrame& f, CameraRender& out, const cv::Rect& r) const {
+  const int w = params_.camera.width_px;
+  cv::Mat& img = out.frame.image;
+  const int ww = wu1_ - wu0_;
+  const int su0 = std::max(r.x, wu0_), su1 = std::min(r.x + r.width, wu1_);
+  const int sv0 = std::max(r.y, wv0_), sv1 = std::min(r.y + r.height, wv1_);
+  struct Pixel {
+    std::uint16_t* dst;
+    double sig;
+  };
+  Pixel px[kBatch];
+  Philox4x32::Counter bases[kBatch], firsts[kBatch];
+  int n = 0;
+  auto draw = [&] {
+    Philox4x32::Blocks(bases, firsts, n, f.key);
+    for (int k = 0; k < n; ++k) {
+      CounterStream s(f.key, bases[k], firsts[k]);
+      const double sig = px[k].sig;
+      const bool hot = hot_mask_[bases[k][2]] != 0;
+      if (sig < 30.0 && !hot) {
+        *px[k].dst = FaintPixel(sig, s);
+        continue;
+      }
+      bool sat = false;
+      *px[k].dst = DrawPixel(sig + (hot ? hot_e_ : background_e_), s, sat);
+      out.saturated_pixels += sat;
+    }
+    n = 0;
+  };
+  for (int v = sv0; v < sv1; ++v) {
+    const double* sig_row = window_.data() + static_cast<std::size_t>(v - wv0_) * ww;
+    std::uint16_t* dst = img.ptr<std::uint16_t>(v);
+    for (int u = su0; u < su1; ++u) {
+      const double sig = sig_row[u - wu0_];
+      if (sig < params_.exact_noise_threshold_e) continue;
+      px[n] = {dst + u, sig};
+      bases[n] = {f.f0, f.f1, static_cast<std::uint32_t>(v * w + u), kPixelDraws};
+      if (++n == kBatch) draw();
+    }
+  }
+  if (n > 0) draw();
 }
 
 // The generator of before, byte for byte: the frame stream drawn in pixel order.

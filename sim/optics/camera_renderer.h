@@ -216,6 +216,12 @@ class CameraRenderer {
   std::uint16_t FaintPixel(double signal_e, G& rng) const;
   void RenderSequential(int n_spots, Rng& rng, CameraRender& out) const;
   void RenderCounter(int n_spots, const Rng& rng, CameraRender& out, const cv::Rect& window) const;
+  struct CounterFrame {  // what keys and counts a frame's counter draws
+    std::array<std::uint32_t, 2> key;
+    std::uint32_t f0, f1;  // frame index, low and high words
+  };
+  void CounterBackground(const CounterFrame& f, cv::Mat& img, const cv::Rect& window) const;
+  void CounterSignal(const CounterFrame& f, CameraRender& out, const cv::Rect& window) const;
 
   Params params_;
   vision::CameraModel model_;
@@ -225,6 +231,7 @@ class CameraRenderer {
   double background_e_;
   double hot_e_;
   double adc_max_;
+  double inv_gain_;  // 1 / gain_e_per_adu
   std::vector<int> hot_pixels_;
   std::vector<std::uint8_t> hot_mask_;  // one byte per pixel
   std::vector<std::uint16_t> background_table_;
