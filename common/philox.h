@@ -69,12 +69,10 @@ class CounterStream {
   // 64 random bits.
   std::uint64_t operator()() {
     if (next_ == 2) Refill();
-    const std::uint64_t x = (std::uint64_t{block_[2 * next_ + 1]} << 32) | block_[2 * next_];
-    ++next_;
-    return x;
+    return Bits(block_, next_++);
   }
   // Uniform in [0, 1).
-  double Uniform() { return static_cast<double>((*this)() >> 11) * 0x1.0p-53; }
+  double Uniform() { return UniformOf((*this)()); }
   // Standard normal (Marsaglia polar method, cached pair).
   double Normal() {
     return PolarNormal([this] { return Uniform(); }, has_spare_, spare_);
@@ -86,7 +84,18 @@ class CounterStream {
     if (!(mean > 0.0)) return 0;
     mean = std::min(mean, kMaxPoissonMean);  // std::fmin's NaN care is a call; mean > 0 here
     const double u = Uniform();
-    double p = std::exp(-mean), cdf = p;
+    return PoissonInversion(u, mean, std::exp(-mean));
+  }
+
+  // The pieces of the draws, for code that computes a stream's first block
+  // itself: draw i (0 or 1) of a block, a uniform from 64 bits, and Poisson's
+  // inversion from its uniform u given exp(-mean) (0 < mean <= kMaxPoissonMean).
+  static std::uint64_t Bits(const Philox4x32::Counter& block, int i) {
+    return (std::uint64_t{block[2 * i + 1]} << 32) | block[2 * i];
+  }
+  static double UniformOf(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
+  static std::int64_t PoissonInversion(double u, double mean, double exp_minus_mean) {
+    double p = exp_minus_mean, cdf = p;
     std::int64_t k = 0;
     // the cap only guards the rounding of cdf near 1 (P(k > cap) < 1e-16)
     const std::int64_t cap = static_cast<std::int64_t>(mean + 12.0 * std::sqrt(mean) + 40.0);

@@ -7,6 +7,10 @@
 
 namespace beamguide {
 
+// The factor that maps an accepted point (u, v), s = u^2 + v^2, of the unit
+// disc to the two normals u * f and v * f.
+inline double PolarScale(double s) { return std::sqrt(-2.0 * std::log(s) / s); }
+
 // `uniform()` gives a uniform in [0, 1); `has_spare` / `spare` hold the cached
 // second normal between calls.
 template <class Uniform>
@@ -21,7 +25,7 @@ double PolarNormal(Uniform&& uniform, bool& has_spare, double& spare) {
     v = 2.0 * uniform() - 1.0;
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  const double f = PolarScale(s);
   spare = v * f;
   has_spare = true;
   return u * f;

@@ -356,10 +356,16 @@ std::uint16_t CameraRenderer::DrawPixel(double mean_e, G& rng, bool& saturated) 
   if (params_.shot_noise) {
     n = mean_e < 30.0 ? static_cast<double>(rng.Poisson(mean_e)) : mean_e + std::sqrt(mean_e) * rng.Normal();
   }
+  return DrawAdu(n, params_.read_noise_e > 0.0 ? rng.Normal() : 0.0, saturated);
+}
+
+// charge n (before clipping) and a standard normal for the read noise (not
+// used without it) to ADU
+std::uint16_t CameraRenderer::DrawAdu(double n, double read_z, bool& saturated) const {
   n = std::max(n, 0.0);
   saturated = n >= params_.full_well_e;
   n = std::min(n, params_.full_well_e);
-  const double x = params_.read_noise_e > 0.0 ? n + params_.read_noise_e * rng.Normal() : n;
+  const double x = params_.read_noise_e > 0.0 ? n + params_.read_noise_e * read_z : n;
   const double adu = std::floor(x / params_.gain_e_per_adu + params_.black_level_adu + 0.5);
   if (adu >= adc_max_) saturated = true;
   return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
@@ -368,11 +374,18 @@ std::uint16_t CameraRenderer::DrawPixel(double mean_e, G& rng, bool& saturated) 
 // faint: background (table, electrons) plus the signal's own Poisson draw
 template <class G>
 std::uint16_t CameraRenderer::FaintPixel(double signal_e, G& rng) const {
-  const std::uint64_t r = rng();
+  const double bg = FaintBackground(rng());
+  return FaintAdu(bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(signal_e)) : signal_e));
+}
+
+// a background draw in electrons from 64 random bits
+double CameraRenderer::FaintBackground(std::uint64_t r) const {
   const std::size_t q = r >> (64 - kElectronTableBits);
   const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
-  const double bg = background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
-  const double x = bg + (params_.shot_noise ? static_cast<double>(rng.Poisson(signal_e)) : signal_e);
+  return background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
+}
+
+std::uint16_t CameraRenderer::FaintAdu(double x) const {
   const double adu = std::floor(x * inv_gain_ + params_.black_level_adu + 0.5);
   return static_cast<std::uint16_t>(std::clamp(adu, 0.0, adc_max_));
 }
@@ -519,49 +532,114 @@ void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, cons
   }
 }
 
+// A batch of pixels with signal: where they go, their signal and their
+// streams' first blocks; the faint ones and the others apart.
+struct CameraRenderer::SignalBatch {
+  int n = 0;
+  std::uint16_t* dst[kBatch];
+  double sig[kBatch];
+  double mean[kBatch];  // signal + background or hot pixel's dark charge
+  Philox4x32::Counter base[kBatch], first[kBatch];
+  int faint[kBatch], bright[kBatch];
+  int n_faint = 0, n_bright = 0;
+};
+
 // the spot window's pixels inside r: the per-pixel model where there is
-// signal; the first blocks of their streams computed kBatch at a time
+// signal, kBatch pixels at a time
 void CameraRenderer::CounterSignal(const CounterFrame& f, CameraRender& out, const cv::Rect& r) const {
   const int w = params_.camera.width_px;
   cv::Mat& img = out.frame.image;
   const int ww = wu1_ - wu0_;
   const int su0 = std::max(r.x, wu0_), su1 = std::min(r.x + r.width, wu1_);
   const int sv0 = std::max(r.y, wv0_), sv1 = std::min(r.y + r.height, wv1_);
-  struct Pixel {
-    std::uint16_t* dst;
-    double sig;
-  };
-  Pixel px[kBatch];
-  Philox4x32::Counter bases[kBatch], firsts[kBatch];
-  int n = 0;
-  auto draw = [&] {
-    Philox4x32::Blocks(bases, firsts, n, f.key);
-    for (int k = 0; k < n; ++k) {
-      CounterStream s(f.key, bases[k], firsts[k]);
-      const double sig = px[k].sig;
-      const bool hot = hot_mask_[bases[k][2]] != 0;
-      if (sig < 30.0 && !hot) {
-        *px[k].dst = FaintPixel(sig, s);
-        continue;
-      }
-      bool sat = false;
-      *px[k].dst = DrawPixel(sig + (hot ? hot_e_ : background_e_), s, sat);
-      out.saturated_pixels += sat;
-    }
-    n = 0;
-  };
+  SignalBatch b;
   for (int v = sv0; v < sv1; ++v) {
     const double* sig_row = window_.data() + static_cast<std::size_t>(v - wv0_) * ww;
     std::uint16_t* dst = img.ptr<std::uint16_t>(v);
     for (int u = su0; u < su1; ++u) {
       const double sig = sig_row[u - wu0_];
       if (sig < params_.exact_noise_threshold_e) continue;
-      px[n] = {dst + u, sig};
-      bases[n] = {f.f0, f.f1, static_cast<std::uint32_t>(v * w + u), kPixelDraws};
-      if (++n == kBatch) draw();
+      b.dst[b.n] = dst + u;
+      b.sig[b.n] = sig;
+      b.base[b.n] = {f.f0, f.f1, static_cast<std::uint32_t>(v * w + u), kPixelDraws};
+      if (++b.n == kBatch) DrawSignalBatch(f, b, out);
     }
   }
-  if (n > 0) draw();
+  if (b.n > 0) DrawSignalBatch(f, b, out);
+}
+
+void CameraRenderer::DrawSignalBatch(const CounterFrame& f, SignalBatch& b, CameraRender& out) const {
+  Philox4x32::Blocks(b.base, b.first, b.n, f.key);
+  b.n_faint = b.n_bright = 0;
+  for (int k = 0; k < b.n; ++k) {  // without a branch: the split is not predictable
+    const bool hot = hot_mask_[b.base[k][2]] != 0;
+    const bool faint = b.sig[k] < 30.0 && !hot;
+    b.mean[k] = b.sig[k] + (hot ? hot_e_ : background_e_);
+    b.faint[b.n_faint] = k;
+    b.bright[b.n_bright] = k;
+    b.n_faint += faint;
+    b.n_bright += !faint;
+  }
+  DrawFaint(b);
+  DrawBright(f, b, out);
+  b.n = 0;
+}
+
+// FaintPixel of each faint pixel, in steps over the batch so that the pixels'
+// latencies (table, exp, the Poisson loop) overlap; the same numbers
+void CameraRenderer::DrawFaint(const SignalBatch& b) const {
+  double x[kBatch], u[kBatch], mean[kBatch], p0[kBatch];
+  for (int i = 0; i < b.n_faint; ++i) {
+    const int k = b.faint[i];
+    x[i] = FaintBackground(CounterStream::Bits(b.first[k], 0));
+    u[i] = CounterStream::UniformOf(CounterStream::Bits(b.first[k], 1));
+    mean[i] = std::min(b.sig[k], CounterStream::kMaxPoissonMean);
+  }
+  if (params_.shot_noise) {
+    for (int i = 0; i < b.n_faint; ++i) p0[i] = std::exp(-mean[i]);
+    for (int i = 0; i < b.n_faint; ++i) {
+      // CounterStream::Poisson: none drawn for a zero mean
+      x[i] += mean[i] > 0.0 ? static_cast<double>(CounterStream::PoissonInversion(u[i], mean[i], p0[i])) : 0.0;
+    }
+  } else {
+    for (int i = 0; i < b.n_faint; ++i) x[i] += b.sig[b.faint[i]];
+  }
+  for (int i = 0; i < b.n_faint; ++i) *b.dst[b.faint[i]] = FaintAdu(x[i]);
+}
+
+// DrawPixel of the other pixels: those whose shot noise is the normal
+// approximation and whose first polar try lands in the disc in steps over the
+// batch (the log calls overlap); the rest (a try outside the disc, small
+// means, no shot noise) through DrawPixel and their streams
+void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const {
+  int fast[kBatch], n_fast = 0;
+  double pu[kBatch], pv[kBatch], ps[kBatch];
+  for (int i = 0; i < b.n_bright; ++i) {
+    const int k = b.bright[i];
+    // PolarNormal's first try, from the first block's two uniforms
+    const double u = 2.0 * CounterStream::UniformOf(CounterStream::Bits(b.first[k], 0)) - 1.0;
+    const double v = 2.0 * CounterStream::UniformOf(CounterStream::Bits(b.first[k], 1)) - 1.0;
+    const double s = u * u + v * v;
+    if (params_.shot_noise && b.mean[k] >= 30.0 && s < 1.0 && s != 0.0) {
+      fast[n_fast] = k;
+      pu[n_fast] = u;
+      pv[n_fast] = v;
+      ps[n_fast++] = s;
+      continue;
+    }
+    CounterStream stream(f.key, b.base[k], b.first[k]);
+    bool sat = false;
+    *b.dst[k] = DrawPixel(b.mean[k], stream, sat);
+    out.saturated_pixels += sat;
+  }
+  for (int i = 0; i < n_fast; ++i) ps[i] = PolarScale(ps[i]);
+  for (int i = 0; i < n_fast; ++i) {
+    const int k = fast[i];
+    // the stream's two normals: u f for the shot noise, v f (the spare) for the read noise
+    bool sat = false;
+    *b.dst[k] = DrawAdu(b.mean[k] + std::sqrt(b.mean[k]) * (pu[i] * ps[i]), pv[i] * ps[i], sat);
+    out.saturated_pixels += sat;
+  }
 }
 
 // The generator of before, byte for byte: the frame stream drawn in pixel order.

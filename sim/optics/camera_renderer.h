@@ -214,6 +214,9 @@ class CameraRenderer {
   std::uint16_t DrawPixel(double mean_e, G& rng, bool& saturated) const;
   template <class G>
   std::uint16_t FaintPixel(double signal_e, G& rng) const;
+  std::uint16_t DrawAdu(double n, double read_z, bool& saturated) const;
+  double FaintBackground(std::uint64_t r) const;
+  std::uint16_t FaintAdu(double x) const;
   void RenderSequential(int n_spots, Rng& rng, CameraRender& out) const;
   void RenderCounter(int n_spots, const Rng& rng, CameraRender& out, const cv::Rect& window) const;
   struct CounterFrame {  // what keys and counts a frame's counter draws
@@ -222,6 +225,10 @@ class CameraRenderer {
   };
   void CounterBackground(const CounterFrame& f, cv::Mat& img, const cv::Rect& window) const;
   void CounterSignal(const CounterFrame& f, CameraRender& out, const cv::Rect& window) const;
+  struct SignalBatch;
+  void DrawSignalBatch(const CounterFrame& f, SignalBatch& b, CameraRender& out) const;
+  void DrawFaint(const SignalBatch& b) const;
+  void DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const;
 
   Params params_;
   vision::CameraModel model_;
