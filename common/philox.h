@@ -95,15 +95,22 @@ class CounterStream {
   }
   static double UniformOf(std::uint64_t x) { return static_cast<double>(x >> 11) * 0x1.0p-53; }
   static std::int64_t PoissonInversion(double u, double mean, double exp_minus_mean) {
-    double p = exp_minus_mean, cdf = p;
-    std::int64_t k = 0;
-    // the cap only guards the rounding of cdf near 1 (P(k > cap) < 1e-16)
+    // k = the first j with u < cdf_j, at most cap. cdf_j never decreases, so
+    // this is the number of j < cap with u >= cdf_j: counted four terms at a
+    // time without a branch (whose exit the CPU could not predict), until
+    // the next term is beyond u or the cap. The terms past k are not used.
+    // The cap only guards the rounding of cdf near 1 (P(k > cap) < 1e-16).
     const std::int64_t cap = static_cast<std::int64_t>(mean + 12.0 * std::sqrt(mean) + 40.0);
-    while (u >= cdf && k < cap) {
-      ++k;
-      p *= mean / static_cast<double>(k);
-      cdf += p;
-    }
+    double p = exp_minus_mean, cdf = p;
+    std::int64_t k = 0, j = 0;  // cdf = cdf_j
+    do {
+      for (int t = 0; t < 4; ++t) {
+        k += (u >= cdf) & (j < cap);
+        ++j;
+        p *= mean / static_cast<double>(j);
+        cdf += p;
+      }
+    } while (u >= cdf && j < cap);
     return k;
   }
 
