@@ -104,10 +104,16 @@ class CounterStream {
     double p = exp_minus_mean, cdf = p;
     std::int64_t k = 0, j = 0;  // cdf = cdf_j
     do {
+      // the four ratios mean / (j + 1 + t): independent divisions, two at a time
+      using Pair = double __attribute__((vector_size(16)));
+      const double dj = static_cast<double>(j);
+      const Pair m = {mean, mean};
+      const Pair r01 = m / Pair{dj + 1.0, dj + 2.0}, r23 = m / Pair{dj + 3.0, dj + 4.0};
+      const double ratio[4] = {r01[0], r01[1], r23[0], r23[1]};
       for (int t = 0; t < 4; ++t) {
         k += (u >= cdf) & (j < cap);
         ++j;
-        p *= mean / static_cast<double>(j);
+        p *= ratio[t];
         cdf += p;
       }
     } while (u >= cdf && j < cap);
