@@ -607,31 +607,57 @@ void CameraRenderer::DrawFaint(const SignalBatch& b) const {
   for (int i = 0; i < b.n_faint; ++i) *b.dst[b.faint[i]] = FaintAdu(x[i]);
 }
 
-// DrawPixel of the other pixels: those whose shot noise is the normal
-// approximation and whose first polar try lands in the disc in steps over the
-// batch (the log calls overlap); the rest (a try outside the disc, small
-// means, no shot noise) through DrawPixel and their streams
+// DrawPixel of the other pixels. Those whose shot noise is the normal
+// approximation in steps over the batch: PolarNormal's tries from their
+// blocks 0 and then 1 (computed together), the log calls side by side; the
+// rest (two tries outside the disc, small means, no shot noise) through
+// DrawPixel and their streams.
 void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const {
-  int fast[kBatch], n_fast = 0;
-  double pu[kBatch], pv[kBatch], ps[kBatch];
-  for (int i = 0; i < b.n_bright; ++i) {
-    const int k = b.bright[i];
-    // PolarNormal's first try, from the first block's two uniforms
-    const double u = 2.0 * CounterStream::UniformOf(CounterStream::Bits(b.first[k], 0)) - 1.0;
-    const double v = 2.0 * CounterStream::UniformOf(CounterStream::Bits(b.first[k], 1)) - 1.0;
-    const double s = u * u + v * v;
-    if (params_.shot_noise && b.mean[k] >= 30.0 && s < 1.0 && s != 0.0) {
-      fast[n_fast] = k;
-      pu[n_fast] = u;
-      pv[n_fast] = v;
-      ps[n_fast++] = s;
-      continue;
-    }
+  auto draw_pixel = [&](int k) {
     CounterStream stream(f.key, b.base[k], b.first[k]);
     bool sat = false;
     *b.dst[k] = DrawPixel(b.mean[k], stream, sat);
     out.saturated_pixels += sat;
+  };
+  int todo[kBatch], n_todo = 0;
+  for (int i = 0; i < b.n_bright; ++i) {
+    const int k = b.bright[i];
+    if (params_.shot_noise && b.mean[k] >= 30.0) {
+      todo[n_todo++] = k;
+    } else {
+      draw_pixel(k);
+    }
   }
+  int fast[kBatch], n_fast = 0;
+  double pu[kBatch], pv[kBatch], ps[kBatch];
+  Philox4x32::Counter bases[kBatch], blocks[kBatch];
+  for (std::uint32_t block = 0; block < 2 && n_todo > 0; ++block) {
+    if (block > 0) {
+      for (int i = 0; i < n_todo; ++i) {
+        bases[i] = b.base[todo[i]];
+        bases[i][3] += block;
+      }
+      Philox4x32::Blocks(bases, blocks, n_todo, f.key);
+    }
+    int n_left = 0;
+    for (int i = 0; i < n_todo; ++i) {
+      const int k = todo[i];
+      const Philox4x32::Counter& x = block == 0 ? b.first[k] : blocks[i];
+      const double u = 2.0 * CounterStream::UniformOf(CounterStream::Bits(x, 0)) - 1.0;
+      const double v = 2.0 * CounterStream::UniformOf(CounterStream::Bits(x, 1)) - 1.0;
+      const double s = u * u + v * v;
+      if (s >= 1.0 || s == 0.0) {
+        todo[n_left++] = k;
+        continue;
+      }
+      fast[n_fast] = k;
+      pu[n_fast] = u;
+      pv[n_fast] = v;
+      ps[n_fast++] = s;
+    }
+    n_todo = n_left;
+  }
+  for (int i = 0; i < n_todo; ++i) draw_pixel(todo[i]);
   for (int i = 0; i < n_fast; ++i) ps[i] = PolarScale(ps[i]);
   for (int i = 0; i < n_fast; ++i) {
     const int k = fast[i];
