@@ -496,37 +496,49 @@ void CameraRenderer::RenderCounter(int n_spots, const Rng& stream, CameraRender&
   }
 }
 
+namespace {
+// a background block's 8 pixels, 16 bits each
+void DecodeBackground(const Philox4x32::Counter& b, const std::uint16_t* table, std::uint16_t* d) {
+  for (int k = 0; k < 4; ++k) {
+    d[2 * k] = table[b[k] & 0xffffu];
+    d[2 * k + 1] = table[b[k] >> 16];
+  }
+}
+}  // namespace
+
 // background: 16 bits per pixel, 8 pixels of a row per Philox block; the
 // blocks of r, row after row, computed kBatch at a time
 void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, const cv::Rect& r) const {
   const std::uint16_t* table = background_table_.data();
   const int groups_per_row = (params_.camera.width_px + 7) / 8;
-  const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8, n_groups = g1 - g0 + 1;
-  const int n_blocks = n_groups * r.height;
+  const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8;
+  const int n_blocks = (g1 - g0 + 1) * r.height;
   Philox4x32::Counter counters[kBatch], blocks[kBatch];
+  int fill_v = r.y, fill_g = g0;  // the next block to count
+  int v = r.y, g = g0;            // the next block to write
   for (int t0 = 0; t0 < n_blocks; t0 += kBatch) {
     const int n = std::min(kBatch, n_blocks - t0);
     for (int t = 0; t < n; ++t) {
-      const int v = r.y + (t0 + t) / n_groups, g = g0 + (t0 + t) % n_groups;
-      counters[t] = {f.f0, f.f1, static_cast<std::uint32_t>(v * groups_per_row + g), kBackgroundDraws};
+      counters[t] = {f.f0, f.f1, static_cast<std::uint32_t>(fill_v * groups_per_row + fill_g), kBackgroundDraws};
+      if (++fill_g > g1) {
+        fill_g = g0;
+        ++fill_v;
+      }
     }
     Philox4x32::Blocks(counters, blocks, n, f.key);
     for (int t = 0; t < n; ++t) {
-      const int v = r.y + (t0 + t) / n_groups, g = g0 + (t0 + t) % n_groups;
-      const Philox4x32::Counter& b = blocks[t];
       std::uint16_t* row = img.ptr<std::uint16_t>(v);
       const int u0 = std::max(r.x, 8 * g), u1 = std::min(r.x + r.width, 8 * g + 8);
-      if (u0 == 8 * g && u1 == 8 * g + 8) {  // a whole block: no lane arithmetic
-        std::uint16_t* d = row + 8 * g;
-        for (int k = 0; k < 4; ++k) {
-          d[2 * k] = table[b[k] & 0xffffu];
-          d[2 * k + 1] = table[b[k] >> 16];
-        }
-        continue;
+      if (u0 == 8 * g && u1 == 8 * g + 8) {
+        DecodeBackground(blocks[t], table, row + 8 * g);
+      } else {  // a block across an edge of r
+        std::uint16_t lanes[8];
+        DecodeBackground(blocks[t], table, lanes);
+        std::copy(lanes + (u0 - 8 * g), lanes + (u1 - 8 * g), row + u0);
       }
-      for (int u = u0; u < u1; ++u) {
-        const int lane = u - 8 * g;
-        row[u] = table[(b[lane >> 1] >> (16 * (lane & 1))) & 0xffffu];
+      if (++g > g1) {
+        g = g0;
+        ++v;
       }
     }
   }
