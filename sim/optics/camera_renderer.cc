@@ -658,14 +658,14 @@ void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, Cam
       const double u = 2.0 * CounterStream::UniformOf(CounterStream::Bits(x, 0)) - 1.0;
       const double v = 2.0 * CounterStream::UniformOf(CounterStream::Bits(x, 1)) - 1.0;
       const double s = u * u + v * v;
-      if (s >= 1.0 || s == 0.0) {
-        todo[n_left++] = k;
-        continue;
-      }
+      const bool inside = !(s >= 1.0 || s == 0.0);  // kept in one list or the other without a branch
+      todo[n_left] = k;
       fast[n_fast] = k;
       pu[n_fast] = u;
       pv[n_fast] = v;
-      ps[n_fast++] = s;
+      ps[n_fast] = s;
+      n_left += !inside;
+      n_fast += inside;
     }
     n_todo = n_left;
   }
