@@ -100,8 +100,8 @@ __attribute__((target("avx2"))) inline void Avx2Round(__m256i (&c)[4], __m256i k
   c[3] = p0;
 }
 
-// batches of 16 blocks: four independent groups of four
-constexpr std::size_t kAvx2Lanes = 16;
+// batches of 8 blocks: two independent groups of four (more would spill registers)
+constexpr std::size_t kAvx2Lanes = 8;
 __attribute__((target("avx2"))) void BatchesAvx2(const P::Counter* in, P::Counter* out, std::size_t n_batches,
                                                  P::Key k) {
   __m256i keys[10][2];
@@ -110,12 +110,12 @@ __attribute__((target("avx2"))) void BatchesAvx2(const P::Counter* in, P::Counte
     keys[r][1] = _mm256_set1_epi64x(k[1]);
   }
   for (std::size_t i = 0; i < n_batches; ++i, in += kAvx2Lanes, out += kAvx2Lanes) {
-    __m256i c[4][4];
-    for (int h = 0; h < 4; ++h) Avx2Load(in + 4 * h, c[h]);
+    __m256i c[2][4];
+    for (int h = 0; h < 2; ++h) Avx2Load(in + 4 * h, c[h]);
     for (int r = 0; r < 10; ++r) {
-      for (int h = 0; h < 4; ++h) Avx2Round(c[h], keys[r][0], keys[r][1]);
+      for (int h = 0; h < 2; ++h) Avx2Round(c[h], keys[r][0], keys[r][1]);
     }
-    for (int h = 0; h < 4; ++h) Avx2Store(c[h], out + 4 * h);
+    for (int h = 0; h < 2; ++h) Avx2Store(c[h], out + 4 * h);
   }
 }
 
