@@ -544,6 +544,14 @@ void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, cons
   }
 }
 
+// The per-pixel draws also in a clone for CPUs with AVX2 (floor is one
+// instruction there); AVX2 is not FMA, so the roundings are the same.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define BEAMGUIDE_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#else
+#define BEAMGUIDE_AVX2_CLONE
+#endif
+
 // A batch of pixels with signal: where they go, their signal and their
 // streams' first blocks; the faint ones and the others apart.
 struct CameraRenderer::SignalBatch {
@@ -599,7 +607,7 @@ void CameraRenderer::DrawSignalBatch(const CounterFrame& f, SignalBatch& b, Came
 
 // FaintPixel of each faint pixel, in steps over the batch so that the pixels'
 // latencies (table, exp, the Poisson loop) overlap; the same numbers
-void CameraRenderer::DrawFaint(const SignalBatch& b) const {
+BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawFaint(const SignalBatch& b) const {
   double x[kBatch], u[kBatch], mean[kBatch], p0[kBatch];
   for (int i = 0; i < b.n_faint; ++i) {
     const int k = b.faint[i];
@@ -624,7 +632,7 @@ void CameraRenderer::DrawFaint(const SignalBatch& b) const {
 // blocks 0 and then 1 (computed together), the log calls side by side; the
 // rest (two tries outside the disc, small means, no shot noise) through
 // DrawPixel and their streams.
-void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const {
+BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const {
   auto draw_pixel = [&](int k) {
     CounterStream stream(f.key, b.base[k], b.first[k]);
     bool sat = false;
