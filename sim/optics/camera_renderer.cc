@@ -629,8 +629,8 @@ BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawFaint(const SignalBatch& b) const 
 
 // DrawPixel of the other pixels. Those whose shot noise is the normal
 // approximation in steps over the batch: PolarNormal's tries from their
-// blocks 0 and then 1 (computed together), the log calls side by side; the
-// rest (two tries outside the disc, small means, no shot noise) through
+// blocks 0, 1, 2 (computed together), the log calls side by side; the rest
+// (three tries outside the disc, 1 %; small means; no shot noise) through
 // DrawPixel and their streams.
 BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawBright(const CounterFrame& f, const SignalBatch& b, CameraRender& out) const {
   auto draw_pixel = [&](int k) {
@@ -651,7 +651,7 @@ BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawBright(const CounterFrame& f, cons
   int fast[kBatch], n_fast = 0;
   double pu[kBatch], pv[kBatch], ps[kBatch];
   Philox4x32::Counter bases[kBatch], blocks[kBatch];
-  for (std::uint32_t block = 0; block < 2 && n_todo > 0; ++block) {
+  for (std::uint32_t block = 0; block < 3 && n_todo > 0; ++block) {
     if (block > 0) {
       for (int i = 0; i < n_todo; ++i) {
         bases[i] = b.base[todo[i]];
