@@ -44,6 +44,26 @@ TEST(CounterStream, IsAPureFunctionOfKeyAndCounter) {
   EXPECT_EQ(c(), (std::uint64_t{blk[1]} << 32) | blk[0]);
 }
 
+// Blocks (vector lanes, a short last batch padded) gives Block's bits for any
+// count; a stream started from its first block continues with the same draws.
+TEST(Philox4x32, BlocksAreTheBlocksOneByOne) {
+  const Philox4x32::Key key{0x9e3779b9u, 0x12345678u};
+  for (std::size_t n = 0; n <= 41; ++n) {
+    std::vector<Philox4x32::Counter> in(n), out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto x = static_cast<std::uint32_t>(i);
+      in[i] = {0xffffffffu - x, x * 0x01000193u, 7u + x, 0x10000000u ^ (x << 3)};
+    }
+    Philox4x32::Blocks(in.data(), out.data(), n, key);
+    for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(out[i], Philox4x32::Block(in[i], key)) << n << " " << i;
+  }
+  const Philox4x32::Counter base{3, 1, 4, 1};
+  CounterStream plain(key, base), started(key, base, Philox4x32::Block(base, key));
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(plain(), started());
+  EXPECT_EQ(plain.Normal(), started.Normal());
+  EXPECT_EQ(plain.Poisson(3.5), started.Poisson(3.5));
+}
+
 // moments over n draws, each from its own element (as pixels draw them)
 TEST(CounterStream, UniformNormalAndPoissonHaveTheirMoments) {
   const Philox4x32::Key key{0xabc, 0xdef};
