@@ -7,6 +7,7 @@
 
 #include "beamguide/common/philox.h"
 #include "beamguide/sim/optics/fast_gauss.h"
+#include "beamguide/sim/optics/background_noise.h"
 
 namespace beamguide::sim {
 
@@ -14,11 +15,8 @@ namespace {
 
 constexpr double kPlanck = 6.62607015e-34;   // J s
 constexpr double kLight = 299792458.0;       // m/s
-constexpr int kTableBits = 16;
-constexpr int kElectronTableBits = 12;  // 16 KB: stays in L1 (interpolated between entries)
 constexpr int kMaxSubsteps = 256;
 
-double ExactCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
 }  // namespace
 
@@ -94,91 +92,7 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
   std::sort(hot_pixels_.begin(), hot_pixels_.end());
   hot_mask_.assign(taken.begin(), taken.end());
 
-  // exact ADU distribution of a background pixel: Poisson charge (clipped at
-  // full well), Gaussian read noise, gain, black level, rounding, clipping
-  const int n_adu = (1 << p.bit_depth);
-  std::vector<double> pmf(n_adu, 0.0);
-  auto add_charge = [&](double n_e, double weight) {
-    n_e = std::min(n_e, p.full_well_e);
-    const double centre = n_e / p.gain_e_per_adu + p.black_level_adu;
-    if (p.read_noise_e <= 0.0) {
-      pmf[static_cast<int>(std::clamp(std::floor(centre + 0.5), 0.0, adc_max_))] += weight;
-      return;
-    }
-    const double spread = 12.0 * p.read_noise_e / p.gain_e_per_adu + 2.0;
-    const int k_lo = static_cast<int>(std::clamp(std::floor(centre - spread), 0.0, adc_max_));
-    const int k_hi = static_cast<int>(std::clamp(std::ceil(centre + spread), 0.0, adc_max_));
-    for (int k = k_lo; k <= k_hi; ++k) {
-      const double lo = k == 0 ? -1e300 : ((k - 0.5 - p.black_level_adu) * p.gain_e_per_adu - n_e) / p.read_noise_e;
-      const double hi = k == n_adu - 1 ? 1e300
-                                       : ((k + 0.5 - p.black_level_adu) * p.gain_e_per_adu - n_e) / p.read_noise_e;
-      pmf[k] += weight * (ExactCdf(hi) - ExactCdf(lo));
-    }
-  };
-  const double lam = background_e_;
-  if (p.shot_noise && lam > 0.0) {
-    const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
-    const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
-    for (int n = n_lo; n <= n_hi; ++n) {
-      add_charge(n, std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
-    }
-  } else {
-    add_charge(lam, 1.0);
-  }
-  background_table_.resize(std::size_t{1} << kTableBits);
-  double cdf = 0.0;
-  int k = 0;
-  double total = 0.0;
-  for (double w : pmf) total += w;
-  for (std::size_t j = 0; j < background_table_.size(); ++j) {
-    const double q = (j + 0.5) / background_table_.size() * total;
-    while (k < n_adu - 1 && cdf + pmf[k] < q) cdf += pmf[k++];
-    background_table_[j] = static_cast<std::uint16_t>(k);
-  }
-
-  // the same background in electrons before quantisation: quantiles of
-  // X = Poisson(lam) + N(0, read^2), by inverting its CDF on a fine grid
-  background_e_table_.resize((std::size_t{1} << kElectronTableBits) + 1);
-  const double sr = p.read_noise_e;
-  std::vector<double> n_val, n_w;
-  if (p.shot_noise && lam > 0.0) {
-    const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
-    const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
-    for (int n = n_lo; n <= n_hi; ++n) {
-      n_val.push_back(n);
-      n_w.push_back(std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
-    }
-  } else {
-    n_val.push_back(lam);
-    n_w.push_back(1.0);
-  }
-  double w_total = 0.0;
-  for (double w : n_w) w_total += w;
-  auto cdf_e = [&](double x) {
-    double c = 0.0;
-    for (std::size_t i = 0; i < n_val.size(); ++i) {
-      c += n_w[i] * (sr > 0.0 ? ExactCdf((x - n_val[i]) / sr) : (x >= n_val[i] ? 1.0 : 0.0));
-    }
-    return c / w_total;
-  };
-  const double x_lo = n_val.front() - 7.0 * sr - 1.0, x_hi = n_val.back() + 7.0 * sr + 1.0;
-  const double step = sr > 0.0 ? std::min(0.05, 0.05 * sr) : 1.0;
-  double x = x_lo, c_prev = cdf_e(x_lo);
-  // entry j is the quantile at (j + 0.5) / (N + 1): draws interpolate between entries
-  std::size_t j = 0;
-  const double n_q = static_cast<double>(background_e_table_.size());
-  while (j < background_e_table_.size() && x < x_hi) {
-    const double x_next = x + step, c_next = cdf_e(x_next);
-    while (j < background_e_table_.size() && (j + 0.5) / n_q <= c_next) {
-      const double q = (j + 0.5) / n_q;
-      // linear inside the grid cell (a step for a pure Poisson)
-      const double f = (sr > 0.0 && c_next > c_prev) ? (q - c_prev) / (c_next - c_prev) : 1.0;
-      background_e_table_[j++] = static_cast<float>(x + std::clamp(f, 0.0, 1.0) * step);
-    }
-    x = x_next;
-    c_prev = c_next;
-  }
-  for (; j < background_e_table_.size(); ++j) background_e_table_[j] = static_cast<float>(x_hi);
+  tables_ = SharedBackgroundNoise(p, background_e_, adc_max_);
 }
 
 namespace {
@@ -192,6 +106,8 @@ DetectorGeometry GeometryOfModel(const vision::CameraModel& model, const vision:
   return g;
 }
 }  // namespace
+
+const std::vector<std::uint16_t>& CameraRenderer::background_table() const { return tables_->adu; }
 
 DetectorGeometry CameraRenderer::geometry() const { return GeometryOfModel(model_, params_.camera); }
 
@@ -380,9 +296,9 @@ std::uint16_t CameraRenderer::FaintPixel(double signal_e, G& rng) const {
 
 // a background draw in electrons from 64 random bits
 double CameraRenderer::FaintBackground(std::uint64_t r) const {
-  const std::size_t q = r >> (64 - kElectronTableBits);
+  const std::size_t q = r >> (64 - BackgroundNoise::kElectronTableBits);
   const double f = static_cast<double>(r & 0xffffffffu) * 0x1.0p-32;
-  return background_e_table_[q] + f * (background_e_table_[q + 1] - background_e_table_[q]);
+  return tables_->electrons[q] + f * (tables_->electrons[q + 1] - tables_->electrons[q]);
 }
 
 std::uint16_t CameraRenderer::FaintAdu(double x) const {
@@ -509,7 +425,7 @@ void DecodeBackground(const Philox4x32::Counter& b, const std::uint16_t* table, 
 // background: 16 bits per pixel, 8 pixels of a row per Philox block; the
 // blocks of r, row after row, computed kBatch at a time
 void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, const cv::Rect& r) const {
-  const std::uint16_t* table = background_table_.data();
+  const std::uint16_t* table = tables_->adu.data();
   const int groups_per_row = (params_.camera.width_px + 7) / 8;
   const int g0 = r.x / 8, g1 = (r.x + r.width - 1) / 8;
   const int n_blocks = (g1 - g0 + 1) * r.height;
@@ -698,7 +614,7 @@ void CameraRenderer::RenderSequential(int n_spots, Rng& caller_rng, CameraRender
   // background everywhere: 16 random bits per pixel index the quantile table
   std::uint16_t* px = img.ptr<std::uint16_t>(0);
   const std::size_t n_px = static_cast<std::size_t>(w) * h;
-  const std::uint16_t* table = background_table_.data();
+  const std::uint16_t* table = tables_->adu.data();
   std::size_t i = 0;
   for (; i + 4 <= n_px; i += 4) {
     const std::uint64_t r = rng();

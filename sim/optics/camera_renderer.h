@@ -59,6 +59,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -70,6 +71,8 @@
 #include "beamguide/vision/image_frame.h"
 
 namespace beamguide::sim {
+
+struct BackgroundNoise;
 
 struct CameraRender {
   vision::ImageFrame frame;
@@ -194,7 +197,7 @@ class CameraRenderer {
   const Params& params() const { return params_; }
   const std::vector<int>& hot_pixels() const { return hot_pixels_; }  // row-major indices
   // The background ADU distribution's quantile table (2^16 entries).
-  const std::vector<std::uint16_t>& background_table() const { return background_table_; }
+  const std::vector<std::uint16_t>& background_table() const;
 
  private:
   struct Spot {  // one spot in pixels over the exposure
@@ -241,8 +244,7 @@ class CameraRenderer {
   double inv_gain_;  // 1 / gain_e_per_adu
   std::vector<int> hot_pixels_;
   std::vector<std::uint8_t> hot_mask_;  // one byte per pixel
-  std::vector<std::uint16_t> background_table_;
-  std::vector<float> background_e_table_;  // 2^12 + 1 quantiles of Poisson(background) + read noise, e-
+  std::shared_ptr<const BackgroundNoise> tables_;  // background_noise.h
   // per-frame scratch (the renderer is not thread-safe; one per thread)
   mutable std::vector<double> window_;
   mutable std::vector<double> col_w_, col_mean_, row_edge_;

@@ -166,6 +166,27 @@ TEST(CameraRenderer, NoiseMatchesShotReadAndBackgroundModel) {
   EXPECT_NEAR(ratio, 1.0, 0.01);
 }
 
+TEST(CameraRenderer, CamerasWithTheSameNoiseShareOneBuildOfTheBackgroundTables) {
+  CameraRenderer::Params p;
+  const CameraRenderer a(p);
+  CameraRenderer::Params moved = p;  // noise unchanged: the beam, the exposure's split, the hot pixels
+  moved.beam_power_w = 2.0 * p.beam_power_w;
+  moved.hot_pixel_fraction = 0.0;
+  const CameraRenderer b(moved);
+  EXPECT_EQ(&a.background_table(), &b.background_table());
+  // any noise field changes the distribution: its own tables, and they differ
+  for (auto change : std::vector<void (*)(CameraRenderer::Params&)>{
+           [](CameraRenderer::Params& q) { q.read_noise_e *= 1.5; },
+           [](CameraRenderer::Params& q) { q.ambient_e_per_px_per_s *= 3.0; },
+           [](CameraRenderer::Params& q) { q.black_level_adu += 7.0; }}) {
+    CameraRenderer::Params q = p;
+    change(q);
+    const CameraRenderer c(q);
+    EXPECT_NE(&a.background_table(), &c.background_table());
+    EXPECT_NE(a.background_table(), c.background_table());
+  }
+}
+
 TEST(CameraRenderer, RowNoiseOffsetsWholeRows) {
   // variance of row means = row_noise^2 / g^2 + 1/12 (dither) + pixel variance / width,
   // over 100 frames x 128 rows (standard error of the variance about 1.3 %): within 6 %
