@@ -504,23 +504,6 @@ void CameraRenderer::CounterSignal(const CounterFrame& f, CameraRender& out, con
   if (b.n > 0) DrawSignalBatch(f, b, out);
 }
 
-void CameraRenderer::DrawSignalBatch(const CounterFrame& f, SignalBatch& b, CameraRender& out) const {
-  Philox4x32::Blocks(b.base, b.first, b.n, f.key);
-  b.n_faint = b.n_bright = 0;
-  for (int k = 0; k < b.n; ++k) {  // without a branch: the split is not predictable
-    const bool hot = hot_mask_[b.base[k][2]] != 0;
-    const bool faint = b.sig[k] < 30.0 && !hot;
-    b.mean[k] = b.sig[k] + (hot ? hot_e_ : background_e_);
-    b.faint[b.n_faint] = k;
-    b.bright[b.n_bright] = k;
-    b.n_faint += faint;
-    b.n_bright += !faint;
-  }
-  DrawFaint(b);
-  DrawBright(f, b, out);
-  b.n = 0;
-}
-
 // FaintPixel of each faint pixel, in steps over the batch so that the pixels'
 // latencies (table, exp, the Poisson loop) overlap; the same numbers
 BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawFaint(const SignalBatch& b) const {
@@ -602,6 +585,23 @@ BEAMGUIDE_AVX2_CLONE void CameraRenderer::DrawBright(const CounterFrame& f, cons
     *b.dst[k] = DrawAdu(b.mean[k] + std::sqrt(b.mean[k]) * (pu[i] * ps[i]), pv[i] * ps[i], sat);
     out.saturated_pixels += sat;
   }
+}
+
+void CameraRenderer::DrawSignalBatch(const CounterFrame& f, SignalBatch& b, CameraRender& out) const {
+  Philox4x32::Blocks(b.base, b.first, b.n, f.key);
+  b.n_faint = b.n_bright = 0;
+  for (int k = 0; k < b.n; ++k) {  // without a branch: the split is not predictable
+    const bool hot = hot_mask_[b.base[k][2]] != 0;
+    const bool faint = b.sig[k] < 30.0 && !hot;
+    b.mean[k] = b.sig[k] + (hot ? hot_e_ : background_e_);
+    b.faint[b.n_faint] = k;
+    b.bright[b.n_bright] = k;
+    b.n_faint += faint;
+    b.n_bright += !faint;
+  }
+  DrawFaint(b);
+  DrawBright(f, b, out);
+  b.n = 0;
 }
 
 // The generator of before, byte for byte: the frame stream drawn in pixel order.
