@@ -222,16 +222,19 @@ void CameraRenderer::AccumulateSpot(const Spot& s, int& substeps) const {
     const int j0 = std::max(wv0_, static_cast<int>(std::floor(mv - params_.window_sigmas * sv + 0.5)));
     const int j1 = std::min(wv1_, static_cast<int>(std::floor(mv + params_.window_sigmas * sv + 0.5)) + 1);
     if (i0 >= i1 || j0 >= j1) continue;
-    // columns: probability of each pixel column, and the mean u inside it
+    // columns: probability of each pixel column, and (for a tilted ellipse)
+    // the mean u inside it
     double prev = NormalCdf((i0 - 0.5 - mu) / su);
-    double prev_pdf = NormalPdf((i0 - 0.5 - mu) / su);
+    double prev_pdf = separable ? 0.0 : NormalPdf((i0 - 0.5 - mu) / su);
     for (int i = i0; i < i1; ++i) {
       const double z = (i + 0.5 - mu) / su;
-      const double c = NormalCdf(z), d = NormalPdf(z);
+      const double c = NormalCdf(z);
       const double mass = c - prev;
       col_w_[i - wu0_] = mass;
-      col_mean_[i - wu0_] = mass > 1e-7 ? mu + su * (prev_pdf - d) / mass : double(i);
       prev = c;
+      if (separable) continue;
+      const double d = NormalPdf(z);
+      col_mean_[i - wu0_] = mass > 1e-7 ? mu + su * (prev_pdf - d) / mass : double(i);
       prev_pdf = d;
     }
     if (separable) {
