@@ -141,9 +141,17 @@ void Philox4x32::Blocks(const Counter* in, Counter* out, std::size_t n, const Ke
     AllBlocks<kSse2Lanes>(in, out, n, k, BatchesSse2);
   }
 }
+
+void Philox4x32::BlocksWithoutAvx2(const Counter* in, Counter* out, std::size_t n, const Key& k) {
+  AllBlocks<kSse2Lanes>(in, out, n, k, BatchesSse2);
+}
 #else
 void Philox4x32::Blocks(const Counter* in, Counter* out, std::size_t n, const Key& k) {
   for (std::size_t i = 0; i < n; ++i) out[i] = Block(in[i], k);
+}
+
+void Philox4x32::BlocksWithoutAvx2(const Counter* in, Counter* out, std::size_t n, const Key& k) {
+  Blocks(in, out, n, k);
 }
 #endif
 

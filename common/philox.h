@@ -50,6 +50,9 @@ struct Philox4x32 {
   // out[i] = Block(in[i], k) for i < n: many independent blocks at a time, in
   // vector registers where the CPU has them (philox.cc); the same bits as Block.
   static void Blocks(const Counter* in, Counter* out, std::size_t n, const Key& k);
+  // The same without AVX2 whatever the CPU (SSE2 on x86-64): the path a CPU
+  // without AVX2 takes, callable on one with it (the tests check both).
+  static void BlocksWithoutAvx2(const Counter* in, Counter* out, std::size_t n, const Key& k);
 
   // A key from a named stream: its next 64 bits, the stream itself not advanced.
   static Key KeyOf(const Rng& stream) {

@@ -45,7 +45,8 @@ TEST(CounterStream, IsAPureFunctionOfKeyAndCounter) {
 }
 
 // Blocks (vector lanes, a short last batch padded) gives Block's bits for any
-// count; a stream started from its first block continues with the same draws.
+// count, on this CPU's path and on the one without AVX2; a stream started from
+// its first block continues with the same draws.
 TEST(Philox4x32, BlocksAreTheBlocksOneByOne) {
   const Philox4x32::Key key{0x9e3779b9u, 0x12345678u};
   for (std::size_t n = 0; n <= 41; ++n) {
@@ -56,6 +57,9 @@ TEST(Philox4x32, BlocksAreTheBlocksOneByOne) {
     }
     Philox4x32::Blocks(in.data(), out.data(), n, key);
     for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(out[i], Philox4x32::Block(in[i], key)) << n << " " << i;
+    std::vector<Philox4x32::Counter> portable(n);
+    Philox4x32::BlocksWithoutAvx2(in.data(), portable.data(), n, key);
+    EXPECT_EQ(portable, out) << n;
   }
   const Philox4x32::Counter base{3, 1, 4, 1};
   CounterStream plain(key, base), started(key, base, Philox4x32::Block(base, key));
