@@ -79,6 +79,10 @@ if(BEAMGUIDE_SANITIZE)
   # ours that no suppression can silence without recovery.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
+  # No function multiversioning (target_clones): its ifunc resolvers run while
+  # the dynamic loader relocates, before the sanitizers' run-time is up, and
+  # the instrumented resolvers crash there.
+  add_compile_definitions(BEAMGUIDE_NO_TARGET_CLONES)
 endif()
 if(BEAMGUIDE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT BEAMGUIDE_SANITIZE)

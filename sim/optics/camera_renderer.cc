@@ -464,8 +464,9 @@ void CameraRenderer::CounterBackground(const CounterFrame& f, cv::Mat& img, cons
 }
 
 // The per-pixel draws also in a clone for CPUs with AVX2 (floor is one
-// instruction there); AVX2 is not FMA, so the roundings are the same.
-#if defined(__x86_64__) && defined(__GNUC__)
+// instruction there); AVX2 is not FMA, so the roundings are the same. Not in
+// a sanitizer build (CMakeLists.txt says why).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(BEAMGUIDE_NO_TARGET_CLONES)
 #define BEAMGUIDE_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
 #else
 #define BEAMGUIDE_AVX2_CLONE
