@@ -23,6 +23,14 @@ Eigen::Matrix2d Rot(double a) {
   return r;
 }
 
+// The detector's pose in W: at the end of the chain, turned with the last body, at the tip's height.
+Eigen::Isometry3d TipPoseAt(const Eigen::Vector2d& end, double end_angle_rad, double height_m) {
+  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+  x.linear() = Eigen::AngleAxisd(end_angle_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  x.translation() = Eigen::Vector3d(end.x(), end.y(), height_m);
+  return x;
+}
+
 const ArmPlant::JointParams& Joint(const ArmPlant::Params& p, int j) { return j == 0 ? p.joint1 : p.joint2; }
 
 Drive::Params DriveParams(const ArmPlant::Params& p, const ArmModel& m, int j) {
@@ -222,9 +230,7 @@ ArmState ArmPlant::State() const {
   const double a_hub = angles[1];
   const Eigen::Vector2d y_rigid(-std::sin(a_hub), std::cos(a_hub));
   out.tip_deflection_m = (p_tip - out.p_WT_rigid).dot(y_rigid);
-  out.X_WT = Eigen::Isometry3d::Identity();
-  out.X_WT.linear() = Eigen::AngleAxisd(a_tip, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  out.X_WT.translation() = Eigen::Vector3d(p_tip.x(), p_tip.y(), s.p.geometry.tip_height_m);
+  out.X_WT = TipPoseAt(p_tip, a_tip, s.p.geometry.tip_height_m);
   out.motor_torque_n_m = {s.drive_out[0].motor_torque_n_m, s.drive_out[1].motor_torque_n_m};
   out.transmission_torque_n_m = {s.drive_out[0].gear_torque_n_m, s.drive_out[1].gear_torque_n_m};
   out.tip_force_W_n = s.last_force_W;
@@ -236,10 +242,7 @@ Eigen::Isometry3d ArmPlant::TipPose() const {
   Eigen::Vector2d p_tip;
   double a_tip = 0.0;
   s.mp->chain.EndPose(s.q, &p_tip, &a_tip);
-  Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
-  x.linear() = Eigen::AngleAxisd(a_tip, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  x.translation() = Eigen::Vector3d(p_tip.x(), p_tip.y(), s.p.geometry.tip_height_m);
-  return x;
+  return TipPoseAt(p_tip, a_tip, s.p.geometry.tip_height_m);
 }
 
 ArmPlant::Energy ArmPlant::ComputeEnergy() const {
