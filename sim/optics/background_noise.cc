@@ -14,8 +14,9 @@ namespace {
 
 double ExactCdf(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
 
-BackgroundNoise Build(const CameraRenderer::Params& p, double background_e, double adc_max) {
+BackgroundNoise Build(const CameraRenderer::Params& p, double background_e) {
   BackgroundNoise t;
+  const double adc_max = static_cast<double>((1 << p.bit_depth) - 1);  // the renderer's full scale
   // exact ADU distribution of a background pixel: Poisson charge (clipped at
   // full well), Gaussian read noise, gain, black level, rounding, clipping
   const int n_adu = (1 << p.bit_depth);
@@ -38,15 +39,20 @@ BackgroundNoise Build(const CameraRenderer::Params& p, double background_e, doub
     }
   };
   const double lam = background_e;
+  // the background charge: Poisson(lam) over +-12 sigma, or lam itself without shot noise
+  std::vector<double> n_val, n_w;
   if (p.shot_noise && lam > 0.0) {
     const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
     const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
     for (int n = n_lo; n <= n_hi; ++n) {
-      add_charge(n, std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
+      n_val.push_back(n);
+      n_w.push_back(std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
     }
   } else {
-    add_charge(lam, 1.0);
+    n_val.push_back(lam);
+    n_w.push_back(1.0);
   }
+  for (std::size_t i = 0; i < n_val.size(); ++i) add_charge(n_val[i], n_w[i]);
   t.adu.resize(std::size_t{1} << BackgroundNoise::kAduTableBits);
   double cdf = 0.0;
   int k = 0;
@@ -62,18 +68,6 @@ BackgroundNoise Build(const CameraRenderer::Params& p, double background_e, doub
   // X = Poisson(lam) + N(0, read^2), by inverting its CDF on a fine grid
   t.electrons.resize((std::size_t{1} << BackgroundNoise::kElectronTableBits) + 1);
   const double sr = p.read_noise_e;
-  std::vector<double> n_val, n_w;
-  if (p.shot_noise && lam > 0.0) {
-    const int n_lo = static_cast<int>(std::max(0.0, std::floor(lam - 12.0 * std::sqrt(lam) - 5.0)));
-    const int n_hi = static_cast<int>(std::ceil(lam + 12.0 * std::sqrt(lam) + 10.0));
-    for (int n = n_lo; n <= n_hi; ++n) {
-      n_val.push_back(n);
-      n_w.push_back(std::exp(n * std::log(lam) - lam - std::lgamma(n + 1.0)));
-    }
-  } else {
-    n_val.push_back(lam);
-    n_w.push_back(1.0);
-  }
   double w_total = 0.0;
   for (double w : n_w) w_total += w;
   auto cdf_e = [&](double x) {
@@ -105,21 +99,20 @@ BackgroundNoise Build(const CameraRenderer::Params& p, double background_e, doub
 }
 
 // Every input's bits: equal keys, equal tables.
-using Key = std::array<double, 8>;
+using Key = std::array<double, 7>;
 
-Key KeyOf(const CameraRenderer::Params& p, double background_e, double adc_max) {
-  return {background_e, adc_max, p.shot_noise ? 1.0 : 0.0, p.read_noise_e, p.gain_e_per_adu, p.black_level_adu,
+Key KeyOf(const CameraRenderer::Params& p, double background_e) {
+  return {background_e, p.shot_noise ? 1.0 : 0.0, p.read_noise_e, p.gain_e_per_adu, p.black_level_adu,
           static_cast<double>(p.bit_depth), p.full_well_e};
 }
 
 }  // namespace
 
-std::shared_ptr<const BackgroundNoise> SharedBackgroundNoise(const CameraRenderer::Params& p, double background_e,
-                                                            double adc_max) {
+std::shared_ptr<const BackgroundNoise> SharedBackgroundNoise(const CameraRenderer::Params& p, double background_e) {
   constexpr std::size_t kEntries = 8;  // most recently used first
   static std::mutex mutex;
   static std::list<std::pair<Key, std::shared_ptr<const BackgroundNoise>>> cache;
-  const Key key = KeyOf(p, background_e, adc_max);
+  const Key key = KeyOf(p, background_e);
   auto same = [&](const Key& k) { return std::memcmp(k.data(), key.data(), sizeof(Key)) == 0; };
   {
     const std::lock_guard<std::mutex> lock(mutex);
@@ -130,7 +123,7 @@ std::shared_ptr<const BackgroundNoise> SharedBackgroundNoise(const CameraRendere
       }
     }
   }
-  auto tables = std::make_shared<const BackgroundNoise>(Build(p, background_e, adc_max));
+  auto tables = std::make_shared<const BackgroundNoise>(Build(p, background_e));
   const std::lock_guard<std::mutex> lock(mutex);
   cache.emplace_front(key, tables);
   if (cache.size() > kEntries) cache.pop_back();

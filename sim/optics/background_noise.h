@@ -26,8 +26,7 @@ struct BackgroundNoise {
 
 // The tables for background_e electrons per pixel and the noise fields of p
 // (shot_noise, read_noise_e, gain_e_per_adu, black_level_adu, bit_depth,
-// full_well_e), adc_max the full scale; built once per distinct set.
-std::shared_ptr<const BackgroundNoise> SharedBackgroundNoise(const CameraRenderer::Params& p, double background_e,
-                                                            double adc_max);
+// full_well_e); built once per distinct set.
+std::shared_ptr<const BackgroundNoise> SharedBackgroundNoise(const CameraRenderer::Params& p, double background_e);
 
 }  // namespace beamguide::sim

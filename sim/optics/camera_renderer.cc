@@ -92,7 +92,7 @@ CameraRenderer::CameraRenderer(const Params& params, Rng fixed_pattern)
   std::sort(hot_pixels_.begin(), hot_pixels_.end());
   hot_mask_.assign(taken.begin(), taken.end());
 
-  tables_ = SharedBackgroundNoise(p, background_e_, adc_max_);
+  tables_ = SharedBackgroundNoise(p, background_e_);
 }
 
 namespace {
